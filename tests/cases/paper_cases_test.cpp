@@ -75,8 +75,8 @@ struct CaseRun {
 
 // 3.1: the steel plate on the wave: the left side touches first and rebounds first.
 TEST(PaperCases, PlateOnWaveReboundsLeftFirst) {
-  CaseRun run("plate_wave", 60e-6);
-  run.run_to(60e-6);
+  CaseRun run("plate_wave", 65e-6);
+  run.run_to(65e-6);
   run.expect_invariants();
   const auto fields = run.solver->fields();
   const FieldView& x = field(fields, "position");
@@ -92,8 +92,9 @@ TEST(PaperCases, PlateOnWaveReboundsLeftFirst) {
   ASSERT_GT(n_right, 0);
   left /= n_left;
   right /= n_right;
-  // At 60 us the left end has met the crest and turned upward; the right end, whose gap
-  // is 21 mm (105 us at 200 m/s), is still falling at nearly the impact speed.
+  // The underside starts 1 mm above the left crest (first contact at 5 us); by 65 us the
+  // left end has met it and turned upward (about +10 m/s; -4 m/s at 60 us); the right end,
+  // whose gap is 21 mm (105 us at 200 m/s), is still falling at the impact speed.
   RecordProperty("left_vy", std::to_string(left));
   RecordProperty("right_vy", std::to_string(right));
   EXPECT_GT(left, 0.0) << "left end should be rebounding";

@@ -68,25 +68,49 @@ TEST(FillBox, PaperPlateIsAnExactLattice) {
   EXPECT_NEAR(nearest_neighbour_distance(cloud, 0), dx, 1e-12);
 }
 
-// 10 mm x 25 mm x 7 mm at dx = 2 mm: round(5, 12.5, 3.5) = 5 x 13 x 4 cells, centred in the
-// box, so each face is within dx/2 and the volume within the half-cell slabs of the faces.
-TEST(FillBox, NonMultipleExtentIsCentredAndWithinHalfACell) {
+// 10 mm x 25 mm x 7 mm at dx = 2 mm: round(5, 12.5, 3.5) = 5 x 13 x 4 cells of 2 x
+// 25/13 x 7/4 mm, which tile the box: the outer particles are half a cell inside each face
+// and the volumes sum to the box's. (Cells of exactly dx, centred, would reach 0.25 mm
+// beyond the z faces and stop 0.5 mm short of the y faces.)
+TEST(FillBox, NonMultipleExtentIsTiledExactly) {
   const double dx = 0.002;
   const Vec3 min(0, 0, 0), max(0.010, 0.025, 0.007);
   const ParticleCloud cloud = anvil::fill_box(3, min, max, dx);
   ASSERT_EQ(cloud.positions.size(), 5u * 13u * 4u);
-  for (double v : cloud.volumes) EXPECT_DOUBLE_EQ(v, dx * dx * dx);
+  const Vec3 cell(0.002, 0.025 / 13, 0.007 / 4);
+  for (double v : cloud.volumes) EXPECT_NEAR(v, cell.prod(), 1e-15 * cell.prod());
+  EXPECT_NEAR(total_volume(cloud), 0.010 * 0.025 * 0.007, 1e-12 * 0.010 * 0.025 * 0.007);
   Vec3 centroid = Vec3::Zero();
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
   for (const Vec3& p : cloud.positions) {
     centroid += p / static_cast<double>(cloud.positions.size());
-    for (int a = 0; a < 3; ++a) {
-      EXPECT_GT(p[a], min[a]);
-      EXPECT_LT(p[a], max[a]);
-    }
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(lo[a], min[a] + cell[a] / 2, 1e-15) << "axis " << a;
+    EXPECT_NEAR(hi[a], max[a] - cell[a] / 2, 1e-15) << "axis " << a;
   }
   EXPECT_LT((centroid - 0.5 * (min + max)).norm(), 1e-15);
   EXPECT_TRUE(maps_onto_itself(
       cloud, [&](const Vec3& p) { return Vec3(min + max - p); }, 1e-12));
+}
+
+// The Taylor bar of cases/validation at D0/8: L0 = 25.4 mm is 26.67 spacings of 0.9525 mm.
+// Its 27 layers span the length exactly, so the lowest particles are half a layer above
+// the anvil the bar stands on; cells of dx, centred, put them 0.16 mm (a sixth of a
+// spacing) into it, and the first contact then threw 19 J (a tenth of the bar's kinetic
+// energy) into the impact.
+TEST(FillDisc, CylinderEndFacesAreWhereTheShapeSays) {
+  const double radius = 0.00381, length = 0.0254, dx = 0.0009525;
+  const ParticleCloud cloud = anvil::fill_disc(3, Vec3(0, 0, length / 2), radius, dx, length);
+  double lo = 1e9, hi = -1e9;
+  for (const Vec3& p : cloud.positions) {
+    lo = std::min(lo, p.z());
+    hi = std::max(hi, p.z());
+  }
+  EXPECT_NEAR(lo, length / 27 / 2, 1e-15);
+  EXPECT_NEAR(hi, length - length / 27 / 2, 1e-15);
 }
 
 // ---- Disc, cylinder, sphere ----------------------------------------------------------------
@@ -146,7 +170,7 @@ TEST(FillDisc, CylinderAlongZ) {
   ASSERT_EQ(cloud.positions.size() % 100, 0u);
   const ParticleCloud disc = anvil::fill_disc(2, Vec3::Zero(), radius, dx);
   EXPECT_EQ(cloud.positions.size(), 100 * disc.positions.size());
-  for (double v : cloud.volumes) EXPECT_DOUBLE_EQ(v, dx * dx * dx);
+  for (double v : cloud.volumes) EXPECT_NEAR(v, dx * dx * dx, 1e-12 * dx * dx * dx);
 }
 
 TEST(FillSphere, InsideSymmetricAndHasTheVolume) {

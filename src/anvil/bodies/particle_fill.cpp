@@ -57,24 +57,31 @@ long cells_along(std::string_view function, std::string_view what, double extent
   return cells;
 }
 
-// The cell-centred lattice of cells[a] points along axis a, symmetric about centre. keep()
-// sees the offset from the centre, which is exact (a half-integer times the spacing), so a
-// symmetric shape selects a symmetric set of points whatever round-off the centre brings.
+// The cell-centred lattice of cells[a] points along axis a, symmetric about centre, with
+// the step extent[a] / cells[a] along each axis: the cells tile the extent exactly, so the
+// outer particles sit half a step inside the faces and the volumes sum to the extent's. With
+// the step fixed at the spacing instead, an extent that is not a whole number of spacings
+// would leave the outer layers up to half a spacing inside or outside the faces: a bar
+// standing on an anvil would start already pressed into it. keep() sees the offset from the
+// centre, which is exact (a half-integer times the step), so a symmetric shape selects a
+// symmetric set of points whatever round-off the centre brings.
 template <typename Keep>
 ParticleCloud lattice(std::string_view function, int dimension, const Vec3& centre,
-                      const std::array<long, 3>& cells, double spacing, const Keep& keep) {
+                      const std::array<long, 3>& cells, const Vec3& extent, const Keep& keep) {
   check_count(function, static_cast<double>(cells[0]) * static_cast<double>(cells[1]) *
                             static_cast<double>(cells[2]));
-  const auto offset = [spacing](long i, long n) {
-    return (static_cast<double>(i) - 0.5 * static_cast<double>(n - 1)) * spacing;
+  Vec3 step = Vec3::Ones();
+  for (int a = 0; a < dimension; ++a) step[a] = extent[a] / static_cast<double>(cells[a]);
+  const auto offset = [&step](int a, long i, long n) {
+    return (static_cast<double>(i) - 0.5 * static_cast<double>(n - 1)) * step[a];
   };
-  const double volume = dimension == 2 ? spacing * spacing : spacing * spacing * spacing;
+  const double volume = dimension == 2 ? step.x() * step.y() : step.x() * step.y() * step.z();
   ParticleCloud cloud;
   for (long k = 0; k < cells[2]; ++k) {
     for (long j = 0; j < cells[1]; ++j) {
       for (long i = 0; i < cells[0]; ++i) {
-        const Vec3 d(offset(i, cells[0]), offset(j, cells[1]),
-                     dimension == 2 ? 0.0 : offset(k, cells[2]));
+        const Vec3 d(offset(0, i, cells[0]), offset(1, j, cells[1]),
+                     dimension == 2 ? 0.0 : offset(2, k, cells[2]));
         if (!keep(d)) continue;
         cloud.positions.push_back(centre + d);
         cloud.volumes.push_back(volume);
@@ -82,9 +89,9 @@ ParticleCloud lattice(std::string_view function, int dimension, const Vec3& cent
     }
   }
   if (cloud.positions.empty()) {
-    fail(function, fmt::format("no lattice point of spacing {} m falls inside the shape; "
+    fail(function, fmt::format("no lattice point of step ({}, {}, {}) m falls inside the shape; "
                                "the spacing is too coarse for it",
-                               spacing));
+                               step.x(), step.y(), step.z()));
   }
   return cloud;
 }
@@ -97,6 +104,7 @@ Vec3 in_plane(int dimension, const Vec3& point) {
 struct BoxLattice {
   Vec3 centre;
   std::array<long, 3> cells;
+  Vec3 extent;
 };
 
 BoxLattice box_lattice(std::string_view function, int dimension, const Vec3& min, const Vec3& max,
@@ -105,7 +113,7 @@ BoxLattice box_lattice(std::string_view function, int dimension, const Vec3& min
   check_positive(function, "spacing", spacing);
   check_finite(function, "min", min);
   check_finite(function, "max", max);
-  BoxLattice box{in_plane(dimension, 0.5 * (min + max)), {1, 1, 1}};
+  BoxLattice box{in_plane(dimension, 0.5 * (min + max)), {1, 1, 1}, max - min};
   constexpr std::array<std::string_view, 3> extent_names = {"width along x", "width along y",
                                                             "width along z"};
   for (int a = 0; a < dimension; ++a) {
@@ -129,14 +137,14 @@ void check_length(std::string_view function, int dimension, double length) {
 
 ParticleCloud fill_box(int dimension, const Vec3& min, const Vec3& max, double spacing) {
   const BoxLattice box = box_lattice("fill_box", dimension, min, max, spacing);
-  return lattice("fill_box", dimension, box.centre, box.cells, spacing,
+  return lattice("fill_box", dimension, box.centre, box.cells, box.extent,
                  [](const Vec3&) { return true; });
 }
 
 ParticleCloud fill_inside(int dimension, const Vec3& min, const Vec3& max, double spacing,
                           const std::function<bool(const Vec3&)>& inside) {
   const BoxLattice box = box_lattice("fill_inside", dimension, min, max, spacing);
-  return lattice("fill_inside", dimension, box.centre, box.cells, spacing,
+  return lattice("fill_inside", dimension, box.centre, box.cells, box.extent,
                  [&](const Vec3& d) { return inside(box.centre + d); });
 }
 
@@ -152,7 +160,7 @@ ParticleCloud fill_disc(int dimension, const Vec3& center, double radius, double
   const long layers = dimension == 3 ? cells_along(function, "length", length, spacing) : 1;
   const double r2 = radius * radius;
   return lattice(function, dimension, in_plane(dimension, center), {across, across, layers},
-                 spacing, [r2](const Vec3& d) { return d.x() * d.x() + d.y() * d.y() <= r2; });
+                 Vec3(2.0 * radius, 2.0 * radius, length), [r2](const Vec3& d) { return d.x() * d.x() + d.y() * d.y() <= r2; });
 }
 
 ParticleCloud fill_sphere(const Vec3& center, double radius, double spacing) {
@@ -162,7 +170,7 @@ ParticleCloud fill_sphere(const Vec3& center, double radius, double spacing) {
   check_finite(function, "center", center);
   const long across = cells_along(function, "diameter", 2.0 * radius, spacing);
   const double r2 = radius * radius;
-  return lattice(function, 3, center, {across, across, across}, spacing,
+  return lattice(function, 3, center, {across, across, across}, Vec3::Constant(2.0 * radius),
                  [r2](const Vec3& d) { return d.squaredNorm() <= r2; });
 }
 

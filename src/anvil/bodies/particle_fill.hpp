@@ -2,11 +2,12 @@
 // Initial particle positions and volumes for the scene's bodies. In 2-D every position has
 // z = 0 and a volume is an area times unit depth (m^2 * 1 m).
 //
-// Lattice fills (box, disc, cylinder, sphere, inside) use a square or cubic lattice of the
-// given spacing dx, cell-centred and symmetric about the shape's centre: each particle owns
-// the cell around it, of volume dx^2 or dx^3. Along an axis of extent L the lattice has
-// round(L/dx) cells, so when L is a multiple of dx the outer cell faces lie exactly on the
-// box; otherwise the lattice is centred and the faces sit within dx/2 of it.
+// Lattice fills (box, disc, cylinder, sphere, inside) use a rectangular lattice, cell-
+// centred and symmetric about the shape's centre, whose cells tile the shape's extent
+// exactly: along an axis of extent L (a box side, a diameter, a cylinder's length) there
+// are N = round(L/dx) cells of size L/N, within dx/(2N) of the spacing dx. So the outer
+// cell faces lie on the box's faces (a bar standing on an anvil touches it, not reaches
+// into it) and each particle owns its cell, of volume the product of the cell sizes.
 //
 // Invalid arguments (dimension not 2 or 3, spacing or radius not > 0, an empty box, a shape
 // thinner than half the spacing, a shape that no lattice point falls in) throw
