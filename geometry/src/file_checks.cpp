@@ -295,6 +295,9 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
       if (words.size() < 2 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
                                words[1] != "binary_big_endian"))
         throw bad_line("is not 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+      // assimp 5.2 takes the last of several format lines and can then misread the header
+      // and leak its mesh (found by mesh_ply_fuzzer).
+      if (!format.empty()) throw bad_line("is a second format line");
       format = std::string(words[1]);
     } else if (words[0] == "element") {
       const auto count = words.size() == 3 ? parse_count(words[2]) : std::nullopt;
@@ -326,6 +329,20 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
       has_vertices = !e.properties.empty();
     }
   if (!has_vertices) throw ply_error(source, "the header declares no vertex element with properties");
+  // Without all three coordinates assimp 5.2 builds a mesh it then fails on and leaks (found
+  // by mesh_ply_fuzzer); a target needs them anyway.
+  for (const PlyElement& e : elements) {
+    if (e.name != "vertex") continue;
+    for (const char* axis : {"x", "y", "z"}) {
+      const bool found = std::any_of(e.properties.begin(), e.properties.end(), [&](const auto& p) {
+        return p.name == axis && p.count_type.empty();
+      });
+      if (!found)
+        throw ply_error(source, fmt::format("the vertex element has no scalar property '{}' (a vertex needs x, y "
+                                            "and z)",
+                                            axis));
+    }
+  }
 
   std::size_t at = header_end;
   if (at < text.size() && text[at] == '\r') ++at;
@@ -469,7 +486,32 @@ void check_stl_file(const std::filesystem::path& path, const std::string& source
                                         nul, binary_size_note(text)));
   std::size_t facets = 0, corners = 0, line = 1, facet_line = 0;
   bool in_facet = false;
-  for (std::size_t at = start; at < text.size();) {
+  std::size_t at = start;
+  // The three numbers after a 'normal' or 'vertex' keyword, each a whole token.
+  const auto numbers = [&](const std::string& what) {
+    // assimp 5.2 reads them from the keyword's line only (a line end reads as a 0 and the
+    // facet's count goes wrong, another leak), so they must be on that line.
+    for (int c = 0; c < 3; ++c) {
+      while (at < text.size() && (text[at] == ' ' || text[at] == '\t')) ++at;
+      if (at >= text.size() || text[at] == '\n' || text[at] == '\r')
+        throw stl_error(source, fmt::format("{} (line {}) has {} of its 3 components on its line; write each "
+                                            "normal and vertex on one line",
+                                            what, line, c));
+      const std::size_t number = at;
+      while (at < text.size() && !std::isspace(static_cast<unsigned char>(text[at]))) ++at;
+      const std::string value(text, number, at - number);
+      char* end = nullptr;
+      std::strtod(value.c_str(), &end);
+      const bool decimal = value.find_first_not_of("0123456789+-.eE") == std::string::npos;
+      std::string lower = value;
+      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      const bool special = lower == "nan" || lower == "inf" || lower == "-inf" || lower == "infinity";
+      if (value.empty() || end != value.c_str() + value.size() || !(decimal || special))
+        throw stl_error(source, fmt::format("{} (line {}) has '{}' where component {} should be a number", what, line,
+                                            printable(value), "xyz"[c]));
+    }
+  };
+  while (at < text.size()) {
     while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at]))) line += text[at++] == '\n' ? 1 : 0;
     const std::size_t begin = at;
     while (at < text.size() && !std::isspace(static_cast<unsigned char>(text[at]))) ++at;
@@ -490,8 +532,17 @@ void check_stl_file(const std::filesystem::path& path, const std::string& source
         throw stl_error(source, fmt::format("facet {} (line {}) is not followed by 'normal' and its three "
                                             "components",
                                             facets, facet_line));
+      line += static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(at),
+                                                  text.begin() + static_cast<std::ptrdiff_t>(next), '\n'));
+      at = next + 6;
+      numbers(fmt::format("the normal of facet {}", facets));
     } else if (token == "vertex") {
       ++corners;
+      // assimp 5.2 reads a coordinate up to the first character that is not part of a
+      // number and carries on from there ("0z0" is 0, then "z0" is read as the next one);
+      // the facet then has a coordinate too few or too many, and it throws without freeing
+      // its mesh (a leak found by mesh_stl_fuzzer). So each coordinate must be a whole number.
+      numbers(fmt::format("vertex {} of facet {}", corners, facets));
     } else if (token == "endfacet") {
       if (!in_facet) throw stl_error(source, fmt::format("line {} has an endfacet without its facet", line));
       if (corners != 3)
