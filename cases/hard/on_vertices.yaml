@@ -3,8 +3,10 @@
 # (50, 50, 50): one particle sits on that vertex, eight on each of the two top edges
 # meeting there, others on the top face and on its diagonal (an edge inside a flat face)
 # and eight more beyond the edges. A query point on the surface has no direction x - x_c, so
-# the normal must come from the pseudo-normal of the vertex or edge; these particles start
-# half a spacing deep (delta = R, eq (26)) and are pushed out.
+# the normal must come from the pseudo-normal of the vertex or edge. These particles start
+# half a spacing deep (delta = R, eq (26)), which the paper's penalty would meet with E/3 and
+# throw off at about 70 m/s; the scene allows that initial depth (contact.initial_penetration)
+# and only what goes beyond it is penalised.
 # 3-D, x, y in [30, 70], z in [50, 70] mm at spacing 5 mm (9 x 9 x 5 = 405 particles),
 # moving down at 5 m/s, 30 us.
 name: on_vertices
@@ -35,4 +37,4 @@ effects:
   viscosity: {alpha: 1.0, beta: 2.0}
   correction: true
   boundary: {threshold: 0.85}
-  contact: true
+  contact: {initial_penetration: allow}

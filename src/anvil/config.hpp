@@ -99,6 +99,11 @@ struct Friction {  // Coulomb, regularised by a tangential penalty
 struct PenaltyContact {  // eqs (22)-(27)
   double rate_factor = 1.0;   // scales rho c deltadot
   double depth_factor = 1.0;  // scales E delta / h0
+  // A particle that already penetrates a target at t = 0 (placed on or just inside its
+  // surface): false, the paper's penalty from the first step; true, that depth is allowed
+  // and only what goes beyond it is penalised, the allowance shrinking as the particle
+  // comes out (penalty_contact.cpp).
+  bool allow_initial_penetration = false;
   std::optional<Friction> friction;
 };
 struct Xsph {

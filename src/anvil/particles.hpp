@@ -81,6 +81,9 @@ struct Particles {
   std::vector<double> contact_clearance;
   std::vector<Vec> x_at_contact_query;
   std::vector<double> travel_at_contact_query;
+  // Penetration allowed from t = 0 (contact.initial_penetration: allow); -1 until the
+  // particle's first contact evaluation.
+  std::vector<double> contact_allowance;
   std::vector<Vec> friction_traction;                       // friction history
   std::vector<Vec> xsph_velocity;                           // XSPH
   std::vector<Mat> artificial_stress;                       // Monaghan R_i
@@ -103,7 +106,7 @@ struct Particles {
     f("temperature", temperature), f("colour_ratio", colour_ratio), f("is_boundary", is_boundary);
     f("contact_force", contact_force), f("penetration", penetration);
     f("contact_clearance", contact_clearance), f("x_at_contact_query", x_at_contact_query);
-    f("travel_at_contact_query", travel_at_contact_query);
+    f("travel_at_contact_query", travel_at_contact_query), f("contact_allowance", contact_allowance);
     f("friction_traction", friction_traction), f("xsph_velocity", xsph_velocity);
     f("artificial_stress", artificial_stress), f("viscous_heating", viscous_heating);
   }

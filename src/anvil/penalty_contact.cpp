@@ -25,6 +25,15 @@ namespace anvil {
 // regularised by a tangential penalty: the tangential traction grows by -k_t v_t dt with
 // k_t = tangential_stiffness * E / h0 and is capped at mu sigma.
 //
+// Initial penetration (initial_penetration: allow). A particle placed on a target's surface
+// starts with delta = R, which (24) meets with E R / h0 (E/3 at NPH 1.5): the layer is
+// thrown off in a few steps. With allow, the depth a particle has at its first evaluation
+// (t = 0; the deepest over the targets) is its allowance: only delta minus the allowance is
+// penalised, by both terms of (24), and the allowance shrinks to the particle's deepest
+// delta whenever that is smaller, so once out it is gone for good (LS-DYNA's "ignore
+// initial penetrations" works so). One allowance per particle serves all targets. The
+// penetration reported is the penalised depth.
+//
 // Broad phase. Only boundary particles are queried, a target only for particles inside its
 // bounds inflated by the query radius, and the query stops early beyond that radius. A
 // particle is not queried at all while its clearance at the last query, minus how far it and
@@ -91,6 +100,8 @@ ContactOutcome penalty_contact(Particles<Dim>& p, const std::vector<Target>& tar
     E_of_body[b] = youngs_modulus(materials[static_cast<std::size_t>(p.bodies[b].material)]);
   const bool detect = !p.is_boundary.empty();
   const bool friction = params.friction.has_value();
+  const bool allowing = params.allow_initial_penetration;
+  if (allowing && p.contact_allowance.size() < p.owned) p.contact_allowance.assign(p.owned, -1.0);
 
   ContactOutcome out;
   out.reactions.resize(nt);
@@ -107,6 +118,8 @@ ContactOutcome penalty_contact(Particles<Dim>& p, const std::vector<Target>& tar
       p.penetration[i] = 0.0;
       if (detect && !p.is_boundary[i]) {
         if (friction) p.friction_traction[i].setZero();
+        // Inside the body at its first evaluation: nothing to allow.
+        if (allowing && p.contact_allowance[i] < 0.0) p.contact_allowance[i] = 0.0;
         continue;
       }
       const double dx = p.spacing[i];
@@ -124,8 +137,13 @@ ContactOutcome penalty_contact(Particles<Dim>& p, const std::vector<Target>& tar
       const double moved = (p.x[i] - p.x_at_contact_query[i]).norm();
       if (p.contact_clearance[i] - moved - (travel - p.travel_at_contact_query[i]) > 1e-9 * R) {
         if (friction) p.friction_traction[i].setZero();
+        if (allowing) p.contact_allowance[i] = 0.0;  // no target within R: out
         continue;
       }
+      // The first evaluation allows all of the particle's depth, so it penalises nothing.
+      const double allowance = allowing ? p.contact_allowance[i] : 0.0;
+      const bool first = allowance < 0.0;
+      double deepest = 0.0;
       // Farther than a few smoothing lengths inside, the body has failed anyway; the radius
       // only lets mesh queries stop early. The query looks twice as far, so that a particle
       // just out of reach learns how far it is and can skip the next queries.
@@ -151,11 +169,13 @@ ContactOutcome penalty_contact(Particles<Dim>& p, const std::vector<Target>& tar
         if (std::abs(d) > radius) continue;
         const Vec3& n = hit->normal;
         const double delta = R - (xi - hit->point).dot(n);  // (26)
-        if (delta <= 0.0) continue;
+        deepest = std::max(deepest, delta);
+        const double depth = first ? 0.0 : delta - allowance;  // delta when nothing is allowed
+        if (depth <= 0.0) continue;
         const Vec3 vrel = vi - hit->velocity;
         const double deltadot = -vrel.dot(n);  // (27)
         const double sigma = std::max(
-            0.0, params.rate_factor * rho * c * deltadot + params.depth_factor * E * delta / h0);  // (24)
+            0.0, params.rate_factor * rho * c * deltadot + params.depth_factor * E * depth / h0);  // (24)
         Vec3 f = sigma * area * n;
         if (friction) {
           const Vec3 vt = vrel - vrel.dot(n) * n;
@@ -172,10 +192,11 @@ ContactOutcome penalty_contact(Particles<Dim>& p, const std::vector<Target>& tar
           touching = true;
         }
         p.contact_force[i] += f.template head<Dim>();
-        p.penetration[i] = std::max(p.penetration[i], delta);
+        p.penetration[i] = std::max(p.penetration[i], depth);
         force[t] -= f;
         moment[t] -= (hit->point - origin[t]).cross(f);
       }
+      if (allowing) p.contact_allowance[i] = first ? deepest : std::min(allowance, deepest);
       p.contact_clearance[i] = clearance;
       p.x_at_contact_query[i] = p.x[i];
       p.travel_at_contact_query[i] = travel;

@@ -312,6 +312,10 @@ class SphSolver final : public Solver {
       p.penetration.assign(n, 0.0);
       p.add_output("contact_force", p.contact_force);
       p.add_output("penetration", p.penetration);
+      if (fx.contact->allow_initial_penetration) {
+        p.contact_allowance.assign(n, -1.0);
+        p.add_output("allowed_penetration", p.contact_allowance);
+      }
       if (fx.contact->friction) {
         p.friction_traction.assign(n, Particles<Dim>::Vec::Zero());
         p.add_output("friction_traction", p.friction_traction);

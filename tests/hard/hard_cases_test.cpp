@@ -116,27 +116,21 @@ TEST(HardCases, ThinPlateOnWave) {
 
 // 6. Particles starting exactly on mesh vertices and edges.
 TEST(HardCases, ParticlesOnVerticesAndEdges) {
-  // KNOWN GAP (cases/hard/README.md): a particle whose centre is on the surface starts
-  // half a spacing deep (eq (26): delta = R), and the penalty's depth term (eq (24)) meets it
-  // with E R / h0 = E/3, 67 GPa: the bottom layer is thrown off at about 70 m/s in the first
-  // steps. The solver has no notion of an initial penetration to leave alone. The bounds here
-  // are what that achieves (measured: density 0.906-1.113, energy error 0.124), not the
-  // common ones ([0.9, 1.1], 5 %).
-  Bounds b;
-  b.density_low = 0.85;
-  b.density_high = 1.2;
-  b.energy_error = 0.15;
-  HardCase c("on_vertices", b);
-  // At t = 0 (the solver's first evaluation) the particles on the surface are pushed along
-  // the angle-weighted pseudo-normal of their feature: (1,1,1)/sqrt 3 at the cube's corner,
+  // With the paper's penalty from the first step (initial_penetration: penalise), the
+  // particles on the surface are pushed at t = 0 (the solver's first evaluation) along the
+  // angle-weighted pseudo-normal of their feature: (1,1,1)/sqrt 3 at the cube's corner,
   // (1,0,1)/sqrt 2 or (0,1,1)/sqrt 2 on the two top edges, +z on the top face (its diagonal
-  // included).
+  // included). That is the geometry of a query at zero distance.
   {
-    const auto fields = c.solver().fields();
+    scene::Scene penalised = scene::load_scene(case_file("on_vertices"));
+    ASSERT_TRUE(penalised.config.effects.contact.has_value());
+    penalised.config.effects.contact->allow_initial_penetration = false;
+    const auto solver = Solver::create(penalised.config);
+    const auto fields = solver->fields();
     const FieldView& x = field(fields, "position");
     const FieldView& f = field(fields, "contact_force");
     int on_vertex = 0, on_edge = 0, on_face = 0;
-    for (std::size_t i = 0; i < c.solver().particle_count(); ++i) {
+    for (std::size_t i = 0; i < solver->particle_count(); ++i) {
       const Vec3 p = at(x, i);
       if (std::abs(p.z() - 0.05) > 1e-9 || p.x() > 0.05 + 1e-9 || p.y() > 0.05 + 1e-9) continue;
       const bool ex = std::abs(p.x() - 0.05) < 1e-9, ey = std::abs(p.y() - 0.05) < 1e-9;
@@ -151,14 +145,49 @@ TEST(HardCases, ParticlesOnVerticesAndEdges) {
     EXPECT_EQ(on_edge, 8);
     EXPECT_EQ(on_face, 16);
   }
+  // That penalty meets the half spacing of depth (eq (26): delta = R) with E R / h0 = E/3,
+  // 67 GPa, and throws the bottom layer off at about 70 m/s. The scene therefore allows the
+  // initial depth (cases/hard/README.md): at t = 0 no particle is pushed, each on-surface
+  // particle is allowed exactly R, and the run then meets the common bounds.
+  HardCase c("on_vertices", Bounds{});
+  {
+    const auto fields = c.solver().fields();
+    const FieldView& x = field(fields, "position");
+    const FieldView& f = field(fields, "contact_force");
+    const FieldView& allowed = field(fields, "allowed_penetration");
+    int on_surface = 0;
+    for (std::size_t i = 0; i < c.solver().particle_count(); ++i) {
+      EXPECT_EQ(at(f, i).norm(), 0.0) << "pushed at t = 0: the particle at " << at(x, i).transpose();
+      const Vec3 p = at(x, i);
+      if (std::abs(p.z() - 0.05) > 1e-9 || p.x() > 0.05 + 1e-9 || p.y() > 0.05 + 1e-9) continue;
+      ++on_surface;
+      EXPECT_NEAR(allowed.values[i], 0.5 * c.spacing(), 1e-9 * c.spacing()) << "at " << p.transpose();
+    }
+    EXPECT_EQ(on_surface, 25);
+  }
   c.run();
   c.expect_common();
   const Vec3 v = c.mean("velocity");
-  std::cout << "on_vertices: mean v " << v.transpose() << "\n";
-  // Pushed out along the pseudo-normals: up and away from the corner, symmetric in x and y.
-  EXPECT_GT(v.z(), 0.0);
-  EXPECT_GT(v.x(), 0.0);
-  EXPECT_NEAR(v.x(), v.y(), 1e-6 * v.norm());
+  double fastest = 0.0;
+  {
+    const auto fields = c.solver().fields();
+    const FieldView& vel = field(fields, "velocity");
+    for (std::size_t i = 0; i < c.solver().particle_count(); ++i) fastest = std::max(fastest, at(vel, i).norm());
+  }
+  std::cout << "on_vertices: mean v " << v.transpose() << ", fastest particle " << fastest << " m/s\n";
+  // Nothing is thrown off: no particle faster than three times the 5 m/s approach (an
+  // elastic rebound reverses it, the corner rings; measured 11.4 m/s; the penalised start
+  // threw the bottom layer off at about 70 m/s).
+  EXPECT_LT(fastest, 15.0);
+  // Symmetric about the plane x = y to 2 % of the approach speed (measured 0.084 m/s). Not
+  // to round-off: the particle on the corner comes down the cube's vertical edge, at zero
+  // distance from both side faces, and which face the closest-point search returns first
+  // is the tree's order, not the geometry's; the penalised start is pushed off the surface
+  // at once and stays symmetric to 1e-6.
+  EXPECT_NEAR(v.x(), v.y(), 0.02 * 5.0);
+  // Pushed back: the block has stopped coming down through the corner (mean vz -0.96 m/s
+  // of the -5 it came at).
+  EXPECT_GT(v.z(), -2.5);
 }
 
 // 7. Triangles much smaller and much larger than the spacing: the same fall, the same answer.

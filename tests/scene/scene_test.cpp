@@ -182,6 +182,20 @@ TEST_F(SceneFile, BadCombinationsAreErrorsWithTheReason) {
   EXPECT_THAT(errors[1].message, HasSubstr("contact is off"));
 }
 
+// Initial penetration is penalised (the paper) unless the scene allows it; any other word
+// is an error naming the key and the choices.
+TEST_F(SceneFile, InitialPenetrationIsPenalisedUnlessAllowed) {
+  EXPECT_FALSE(load_scene(write(valid_scene)).config.effects.contact->allow_initial_penetration);
+  std::string text = valid_scene;
+  text.replace(text.find("contact: true"), 13, "contact: {initial_penetration: allow}");
+  EXPECT_TRUE(load_scene(write(text)).config.effects.contact->allow_initial_penetration);
+  text.replace(text.find("allow}"), 6, "ignore}");
+  const auto errors = errors_of(text);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "effects.contact.initial_penetration");
+  EXPECT_THAT(errors[0].message, HasSubstr("allow"));
+}
+
 TEST_F(SceneFile, PoissonRatioOutsideItsRangeIsRefused) {
   std::string text = valid_scene;
   text.replace(text.find("shear_modulus: 77.0e9"), 21, "youngs_modulus: 200.0e9\n    poisson_ratio: 0.5");

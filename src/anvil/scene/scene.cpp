@@ -430,6 +430,8 @@ class Parser {
       PenaltyContact pc;
       pc.rate_factor = r->number("rate_factor", pc.rate_factor, Range::non_negative());
       pc.depth_factor = r->number("depth_factor", pc.depth_factor, Range::positive());
+      pc.allow_initial_penetration =
+          r->choice("initial_penetration", {"penalise", "allow"}, "penalise") == "allow";
       if (auto f = switch_on(*r, "friction")) {
         Friction fr{};
         fr.coefficient = f->number("coefficient", Range::non_negative());
