@@ -85,6 +85,9 @@ struct ArtificialViscosity {  // Monaghan
   double alpha = 1.0;
   double beta = 2.0;
   double eta_squared = 0.01;  // eta^2 / h^2
+  // Scales Pi_ij by the pair mean of a per-particle compression share (artificial_viscosity.cpp):
+  // off, the paper's viscosity everywhere two particles approach.
+  bool compression_switch = false;
 };
 struct KernelCorrection {  // reproducing-kernel correction, eqs (5)-(8), used as (19)-(21)
   double max_condition = 1e8;  // a moment matrix worse than this falls back to the plain kernel

@@ -196,6 +196,20 @@ TEST_F(SceneFile, InitialPenetrationIsPenalisedUnlessAllowed) {
   EXPECT_THAT(errors[0].message, HasSubstr("allow"));
 }
 
+// The viscosity's compression switch is off unless asked for; other words are refused.
+TEST_F(SceneFile, ViscositySwitchIsOffUnlessCompression) {
+  const auto viscosity = [](const Scene& s) { return *s.config.effects.viscosity; };
+  std::string text = valid_scene;
+  ASSERT_NE(text.find("viscosity: {alpha: 1.0, beta: 2.0}"), std::string::npos);
+  EXPECT_FALSE(viscosity(load_scene(write(text))).compression_switch);
+  text.replace(text.find("beta: 2.0}"), 10, "beta: 2.0, switch: compression}");
+  EXPECT_TRUE(viscosity(load_scene(write(text))).compression_switch);
+  text.replace(text.find("switch: compression"), 19, "switch: balsara");
+  const auto errors = errors_of(text);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "effects.viscosity.switch");
+}
+
 TEST_F(SceneFile, PoissonRatioOutsideItsRangeIsRefused) {
   std::string text = valid_scene;
   text.replace(text.find("shear_modulus: 77.0e9"), 21, "youngs_modulus: 200.0e9\n    poisson_ratio: 0.5");

@@ -6,5 +6,6 @@ anvil_add_test(solver_boundary_detection_test SOURCES boundary_detection_test.cp
 anvil_add_test(solver_penalty_contact_test SOURCES penalty_contact_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_objectivity_test SOURCES objectivity_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_energy_equation_test SOURCES energy_equation_test.cpp LIBS anvil::solver)
+anvil_add_test(solver_artificial_viscosity_test SOURCES artificial_viscosity_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_end_to_end_test SOURCES end_to_end_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_state_test SOURCES state_test.cpp LIBS anvil::solver)

@@ -411,6 +411,7 @@ class Parser {
       av.beta = r->number("beta", av.beta, Range::non_negative());
       const double eta = r->number("eta", std::sqrt(av.eta_squared), Range::positive());
       av.eta_squared = eta * eta;
+      av.compression_switch = r->choice("switch", {"none", "compression"}, "none") == "compression";
       r->finish();
       e.viscosity = av;
     }
