@@ -14,16 +14,20 @@ namespace anvil {
 // the force stays plain (eq (19)), and the two works differ by up to 40 % of the energy in
 // a thin 3-D body (cases/hard/: tiny_triangles 43 %, long_run 62 %). The stress update still
 // uses the corrected strain rate.
+// In time (integrator.cpp) the stress is the mean of the step's two ends, sigma^n (saved by
+// advance_state as stress_at_start) and sigma^{n+1}, and v is v^{n+1/2}: the forces a^n and
+// a^{n+1} that the two half kicks apply do, pair by pair, the work this heating takes (up to
+// the move of the kernel gradient over the step, O(dt^2)), so the energy balance does not drift.
 template <int Dim>
 void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   using Mat = typename Particles<Dim>::Mat;
   using Vec = typename Particles<Dim>::Vec;
-  // sigma_i / rho_i^2 once per particle, not once per pair (as momentum.cpp).
+  // The step's mean sigma_i / rho_i^2, once per particle, not once per pair (as momentum.cpp).
   std::vector<Mat> s(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
-    s[i] = sigma / (p.rho[i] * p.rho[i]);
+    s[i] = 0.5 * (p.stress_at_start[i] + sigma / (p.rho[i] * p.rho[i]));
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {

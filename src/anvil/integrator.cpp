@@ -2,50 +2,68 @@
 
 namespace anvil {
 
-// Second-order leapfrog with one rate evaluation per step. With the rates of the previous
-// evaluation (a^n, drho^n, de^n, dS^n):
-//   kick_drift:  y^{n+1/2} = y^n + dt/2 rate^n           for y = v, rho, e, S
-//                x^{n+1}   = x^n + dt (v^{n+1/2} + XSPH correction)
-//                y*        = y^{n+1/2} + dt/2 rate^n     (Euler prediction at t^{n+1})
-//   ... the rates are evaluated at (x^{n+1}, y*) ...
-//   kick:        y^{n+1}   = y^{n+1/2} + dt/2 rate^{n+1}
-// For v and x this is velocity Verlet; for rho, e and S the trapezoidal rule with a
-// predicted end state (Heun). The accumulated rates (a, de) are cleared for the passes that
-// add to them.
+// Staggered leapfrog with one rate evaluation per step. With the forces a^n of the last
+// evaluation:
+//   kick_drift:   v^{n+1/2} = v^n + dt/2 a^n
+//                 x^{n+1}   = x^n + dt (v^{n+1/2} + XSPH correction)
+//   ... velocity gradient, continuity and stress rate from v^{n+1/2} at x^{n+1} ...
+//   advance:      rho^{n+1} = rho^n + dt drho^{n+1/2},  S^{n+1} = S^n + dt dS^{n+1/2}
+//                 e*        = e^n + dt de^{n-1/2}       (for the equation of state only)
+//   ... return map, equation of state, forces a^{n+1} from sigma^{n+1} ...
+//   kick:         v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}
+//                 e^{n+1}   = e^n + dt de^{n+1/2}       (energy_equation.cpp: the work of
+//                                                       the mean stress of the step)
+// For the linear elastic wave system (v' = D sigma, sigma' = K v) this is the symplectic
+// staggered leapfrog: every mode keeps its amplitude for omega dt < 2. The scheme it replaces
+// predicted rho, S and e to t^{n+1} with the old rates and took the forces at that predicted
+// state (Heun's method without the re-evaluation): every undamped mode grew by about
+// (omega dt)^4/8 per step, so an elastic bar without viscosity gained a quarter of its
+// energy over 2000 steps at CFL 0.3 (tests/solver/integrator_test.cpp).
 template <int Dim>
 void kick_drift(Particles<Dim>& p, double dt) {
   const bool xsph = !p.xsph_velocity.empty();
   const double half = 0.5 * dt;
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
-    p.v_half[i] = p.v[i] + half * p.a[i];
-    p.rho_half[i] = p.rho[i] + half * p.drho[i];
-    p.e_half[i] = p.e[i] + half * p.de[i];
-    p.S_half[i] = p.S[i] + half * p.dS[i];
-    p.x[i] += dt * (xsph ? (p.v_half[i] + p.xsph_velocity[i]).eval() : p.v_half[i]);
-    p.v[i] = p.v_half[i] + half * p.a[i];
-    p.rho[i] = p.rho_half[i] + half * p.drho[i];
-    p.e[i] = p.e_half[i] + half * p.de[i];
-    p.S[i] = p.S_half[i] + half * p.dS[i];
+    p.v[i] += half * p.a[i];
+    p.x[i] += dt * (xsph ? (p.v[i] + p.xsph_velocity[i]).eval() : p.v[i]);
     p.a[i].setZero();
-    p.de[i] = 0.0;
+  }
+}
+
+template <int Dim>
+void advance_state(Particles<Dim>& p, double dt) {
+  using Mat = typename Particles<Dim>::Mat;
+  const bool energy = !p.stress_at_start.empty();
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    if (energy) {
+      const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+      p.stress_at_start[i] = sigma / (p.rho[i] * p.rho[i]);
+      p.e_start[i] = p.e[i];
+      p.e[i] += dt * p.de[i];
+      p.de[i] = 0.0;
+    }
+    p.rho[i] += dt * p.drho[i];
+    p.S[i] += dt * p.dS[i];
   }
 }
 
 template <int Dim>
 void kick(Particles<Dim>& p, double dt) {
   const double half = 0.5 * dt;
+  const bool energy = !p.stress_at_start.empty();
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
-    p.v[i] = p.v_half[i] + half * p.a[i];
-    p.rho[i] = p.rho_half[i] + half * p.drho[i];
-    p.e[i] = p.e_half[i] + half * p.de[i];
-    p.S[i] = p.S_half[i] + half * p.dS[i];
+    p.v[i] += half * p.a[i];
+    if (energy) p.e[i] = p.e_start[i] + dt * p.de[i];
   }
 }
 
 template void kick_drift<2>(Particles<2>&, double);
 template void kick_drift<3>(Particles<3>&, double);
+template void advance_state<2>(Particles<2>&, double);
+template void advance_state<3>(Particles<3>&, double);
 template void kick<2>(Particles<2>&, double);
 template void kick<3>(Particles<3>&, double);
 

@@ -100,9 +100,11 @@ template <int Dim>
 double stable_time_step(const Particles<Dim>& p, const std::vector<Material>& materials,
                         double cfl, const PenaltyContact* contact);
 
-// integrator.cpp: the second-order leapfrog (kick-drift ... kick).
+// integrator.cpp: the staggered leapfrog (kick-drift, advance rho, S and e, ... kick).
 template <int Dim>
 void kick_drift(Particles<Dim>& p, double dt);
+template <int Dim>
+void advance_state(Particles<Dim>& p, double dt);
 template <int Dim>
 void kick(Particles<Dim>& p, double dt);
 

@@ -211,11 +211,10 @@ class SphSolver final : public Solver {
     std::size_t n = 0;
     for (const auto& b : cfg_.bodies) n += b.positions.size();
     auto& p = p_;
-    for (auto* f : {&p.x, &p.v, &p.x0, &p.a, &p.v_half}) f->resize(n);
-    for (auto* f : {&p.m, &p.rho, &p.e, &p.h, &p.spacing, &p.p, &p.c, &p.drho, &p.de,
-                    &p.rho_half, &p.e_half})
+    for (auto* f : {&p.x, &p.v, &p.x0, &p.a}) f->resize(n);
+    for (auto* f : {&p.m, &p.rho, &p.e, &p.h, &p.spacing, &p.p, &p.c, &p.drho, &p.de})
       f->assign(n, 0.0);
-    for (auto* f : {&p.S, &p.strain_rate, &p.spin, &p.dS, &p.S_half}) f->assign(n, Mat3::Zero());
+    for (auto* f : {&p.S, &p.strain_rate, &p.spin, &p.dS}) f->assign(n, Mat3::Zero());
     p.L.assign(n, Particles<Dim>::Mat::Zero());
     p.body.resize(n);
     p.id.resize(n);
@@ -325,11 +324,15 @@ class SphSolver final : public Solver {
     if (fx.xsph) p.xsph_velocity.assign(n, Particles<Dim>::Vec::Zero());
     if (fx.artificial_stress) p.artificial_stress.assign(n, Particles<Dim>::Mat::Zero());
 
-    // The step, in order.
+    if (fx.energy) {
+      p.e_start.assign(n, 0.0);
+      p.stress_at_start.assign(n, Particles<Dim>::Mat::Zero());
+    }
+
+    // The step, in order (the staggered leapfrog of integrator.cpp): v to the half step and
+    // x to the end; the rates of rho and S from v^{n+1/2} at x^{n+1}; rho, S (and a predicted
+    // e) to the end; the return map, the pressure and the forces at t^{n+1}; v to the end.
     add("kick_drift", false, [this] { kick_drift(p_, dt_); });
-    if (plastic)
-      add("return_map_predicted", false,
-          [this, heating] { return_map(p_, cfg_.materials, dt_, false, heating); });
     add("neighbours", true, [this] {
       if (p_.x_at_build.empty() || moved_beyond_half_skin()) {
         if (builds_since_reorder_ >= reorder_every_) reorder_in_cell_order();
@@ -345,7 +348,6 @@ class SphSolver final : public Solver {
     if (fx.boundary)
       add("boundary_detection", true,
           [this] { detect_boundary(p_, nl_, cfg_.effects.boundary->threshold); });
-    add("equation_of_state", true, [this] { update_pressure(p_, cfg_.materials); });
     // Eqs (19)-(20): continuity and velocity gradient use the corrected kernel when it is on.
     if (fx.correction) {
       add("velocity_gradient", true,
@@ -356,6 +358,14 @@ class SphSolver final : public Solver {
       add("continuity", true, [this] { continuity(p_, PlainKernel<Dim>{nl_}); });
     }
     add("stress_rate", true, [this] { stress_rate(p_, cfg_.materials); });
+    // At start (dt = 0) this only records sigma^0 for the energy equation.
+    add("advance_state", true, [this] { advance_state(p_, dt_); });
+    if (plastic)
+      add("plasticity", false, [this, heating] {
+        plastic_work_step_ = return_map(p_, cfg_.materials, dt_, true, heating);
+      });
+    if (heating) add("heating", false, [this] { heat_from_plastic_work(p_, cfg_.materials, dt_); });
+    add("equation_of_state", true, [this] { update_pressure(p_, cfg_.materials); });
     add("momentum", true, [this] { momentum(p_, nl_); });
     if (fx.viscosity)
       add("artificial_viscosity", true, [this] {
@@ -369,7 +379,7 @@ class SphSolver final : public Solver {
     if (contact)
       add("penalty_contact", true, [this] {
         // Evaluated at the end of the step, t^{n+1} (time_ advances after the stages; the
-        // evaluation at start runs with dt_ = 0).
+        // evaluation at start runs with dt_ = 0), with the velocity v^{n+1/2}.
         ContactOutcome o = penalty_contact(p_, cfg_.targets, cfg_.materials, *cfg_.effects.contact,
                                            time_ + dt_, dt_, contact_broad_phase_);
         reactions_ = std::move(o.reactions);
@@ -378,11 +388,6 @@ class SphSolver final : public Solver {
       });
     if (fx.xsph) add("xsph", true, [this] { xsph(p_, nl_, *cfg_.effects.xsph); });
     add("kick", false, [this] { kick(p_, dt_); });
-    if (plastic)
-      add("plasticity", false, [this, heating] {
-        plastic_work_step_ = return_map(p_, cfg_.materials, dt_, true, heating);
-      });
-    if (heating) add("heating", false, [this] { heat_from_plastic_work(p_, cfg_.materials, dt_); });
     add("energy_balance", false, [this] { update_energy_ledger(); });
     add("time_step", false, [this] {
       time_ += dt_;

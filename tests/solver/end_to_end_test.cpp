@@ -53,13 +53,13 @@ TEST(SolverStages, ElasticOnlyHasNoPlasticity) {
   const auto s = Solver::create(c);
   const auto stages = s->stages();
   const auto names = field_names(*s);
-  for (const char* st : {"plasticity", "return_map_predicted", "heating", "kernel_correction", "xsph",
+  for (const char* st : {"plasticity", "heating", "kernel_correction", "xsph",
                          "artificial_stress"})
     EXPECT_FALSE(has(stages, st)) << st;
   for (const char* f : {"plastic_strain", "plastic_strain_rate", "temperature", "correction_fallback"})
     EXPECT_FALSE(has(names, f)) << f;
   for (const char* st : {"kick_drift", "neighbours", "boundary_detection", "equation_of_state",
-                         "velocity_gradient", "continuity", "stress_rate", "momentum",
+                         "velocity_gradient", "continuity", "stress_rate", "advance_state", "momentum",
                          "artificial_viscosity", "energy_equation", "penalty_contact", "kick",
                          "energy_balance", "time_step"})
     EXPECT_TRUE(has(stages, st)) << st;
@@ -79,14 +79,19 @@ TEST(SolverStages, EffectsAddTheirStagesInOrder) {
   const auto s = Solver::create(c);
   const auto stages = s->stages();
   auto pos = [&](const std::string& n) { return std::find(stages.begin(), stages.end(), n) - stages.begin(); };
-  EXPECT_LT(pos("kick_drift"), pos("return_map_predicted"));
+  EXPECT_LT(pos("kick_drift"), pos("neighbours"));
   EXPECT_LT(pos("neighbours"), pos("kernel_correction"));
   EXPECT_LT(pos("kernel_correction"), pos("velocity_gradient"));
   EXPECT_LT(pos("boundary_detection"), pos("penalty_contact"));
   EXPECT_LT(pos("momentum"), pos("artificial_stress"));
   EXPECT_LT(pos("xsph"), pos("kick"));
-  EXPECT_LT(pos("kick"), pos("plasticity"));
+  // The staggered leapfrog: rho and S advance with the rates of v^{n+1/2}, the return map and
+  // the pressure act on the advanced state, and the forces come from it.
+  EXPECT_LT(pos("stress_rate"), pos("advance_state"));
+  EXPECT_LT(pos("advance_state"), pos("plasticity"));
   EXPECT_LT(pos("plasticity"), pos("heating"));
+  EXPECT_LT(pos("heating"), pos("equation_of_state"));
+  EXPECT_LT(pos("equation_of_state"), pos("momentum"));
   const auto names = field_names(*s);
   for (const char* f : {"plastic_strain", "temperature", "friction_traction", "internal_energy"})
     EXPECT_TRUE(has(names, f)) << f;
@@ -396,6 +401,44 @@ TEST(Drop, ElasticBarOnRigidWall2D) {
   EXPECT_NEAR(f_mid, rho * wave * v0 * W, 0.05 * rho * wave * v0 * W);
   EXPECT_NEAR(t_off - t_on, duration, 0.1 * duration);
   EXPECT_NEAR(vy, v0, 0.1 * v0);
+}
+
+// The staggered leapfrog (integrator.cpp) keeps an undamped elastic body's energy: a 2 x 20 mm
+// steel bar (8 x 80 particles) hits a rigid wall at 10 m/s and flies off, with no artificial
+// viscosity and the plain kernel, so nothing damps the lattice modes the impact excites; run
+// to twice the contact time (~1600 steps at CFL 0.3). The leapfrog's energy error is bounded,
+// O((omega dt)^2) and oscillating; what the penalty's dashpot takes is in the contact work and
+// so in the balance. The predictor-corrector it replaced grew every undamped mode by about
+// (omega dt)^4/8 per step: on this bar its balance error was 2.3 % after 1044 steps, 15 % after
+// 1462 and 82 % after 2091, the kinetic energy climbing past the initial one. Bound: 0.5 %
+// all through, and kinetic + internal energy never above the initial 1.005 times.
+TEST(Leapfrog, UndampedElasticBarKeepsItsEnergy2D) {
+  SimulationConfig c = block_on_plane(2, 10.0, false);
+  c.effects.viscosity.reset();
+  c.effects.correction.reset();
+  const double dx = 0.25e-3;
+  BodyParticles b = test::box_body(2, Vec3(0, 0.5e-6, 0), Vec3(2e-3, 20e-3 + 0.5e-6, 0), dx);
+  b.velocity = Vec3(0, -10.0, 0);
+  c.bodies = {b};
+  c.time.end_time = 30e-6;
+  const auto s = Solver::create(c);
+  const double e0 = s->energy().kinetic + s->energy().internal;
+  double worst = 0, highest = 0;
+  std::int64_t in_contact = 0;
+  while (s->time() < c.time.end_time * (1 - 1e-12)) {
+    s->step();
+    ASSERT_TRUE(std::isfinite(s->energy().kinetic));
+    worst = std::max(worst, s->energy().balance_error);
+    highest = std::max(highest, s->energy().kinetic + s->energy().internal);
+    if (-s->reactions().at(0).force.y() > 0) ++in_contact;
+  }
+  std::printf("undamped bar: %lld steps, %lld in contact, worst balance error %.3g, highest energy "
+              "%.6f of the initial\n",
+              static_cast<long long>(s->steps()), static_cast<long long>(in_contact), worst,
+              highest / e0);
+  EXPECT_GT(in_contact, 100) << "the bar never hit the wall";
+  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(highest, 1.005 * e0);
 }
 
 // Oblique impact with Coulomb friction, mu = 0.1: the bottom layer slides through the whole

@@ -29,6 +29,13 @@ void heating_balances_force_work() {
     p.S[i] = a + a.transpose();
     p.S[i] -= p.S[i].trace() / 3.0 * Mat3::Identity();
   }
+  // The step's start equal to its end, so the mean stress of the step is sigma itself.
+  p.stress_at_start.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    using Mat = typename Particles<Dim>::Mat;
+    p.stress_at_start[i] = (p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity()) /
+                           (p.rho[i] * p.rho[i]);
+  }
   NeighbourList<Dim> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
