@@ -7,21 +7,28 @@
 # 2-D is plane strain with free lateral sides, so the bar wave speed is the plane-strain
 # one, c = sqrt(E / (rho (1 - nu^2))) (sigma_xx = 0, eps_zz = 0), not sqrt(E/rho):
 #   E = 200 GPa, nu = 0.3, rho = 7850  ->  c = 5291 m/s
-#   L = 40 mm, W = 4 mm, v = 10 m/s     ->  rho c v = 415.4 MPa, 2L/c = 15.12 us
-# No artificial viscosity (the penalty's dashpot, eq (24), is the only dissipation) and the
-# plain kernel throughout: with the reproducing-kernel correction (eqs (19)-(21)) and no
-# viscosity the run is unstable (kinetic energy grows from ~3 us and the step collapses at
-# 14 us; alpha = 0.2 only delays it), so the correction is off here. Checked by tools/validate (contact stress 3 %, duration 3 %,
-# rebound 3 %). output.interval 0.05 us: the contact duration is measured between the
-# crossings of half the plateau force at loading and unloading (the middle of the
-# dispersed wave fronts), interpolated linearly between history rows 0.05 us apart.
+#   L = 160 mm, W = 4 mm, v = 10 m/s    ->  rho c v = 415.4 MPa, 2L/c = 60.48 us
+# The theory is the limit W/L -> 0: a bar of finite width keeps part of the energy in lateral
+# (Pochhammer) vibration and leaves slower. L/W = 40 here; at L/W = 10 the rebound was 3.9 %
+# short with this scheme, at 20 3.5 %, at 40 1.5 % (cases/validation/README.md).
+# The scheme: no artificial viscosity (the penalty's dashpot, eq (24), is the only
+# dissipation); the reproducing-kernel correction (eqs (19)-(21)) with the consistent
+# internal force (correction.momentum: consistent, the adjoint of the corrected velocity
+# gradient; the paper's plain-kernel force against the corrected strain rate is unstable
+# without viscosity); the Wendland C2 kernel (with the cubic spline at h = 1.5 dx the
+# nearest neighbours sit at the spline's inflection point, and the compressed bar behind the
+# front goes unstable: its velocity noise grew 15-fold between 15 and 50 us and the contact
+# stress fell 10 %). Checked by tools/validate (contact stress 3 %, duration 3 %, rebound
+# 3 %). output.interval 0.5 us: the contact duration is measured between the crossings of
+# half the plateau force at loading and unloading (the middle of the dispersed wave fronts),
+# interpolated linearly between history rows.
 name: elastic_bar
 dimension: 2
 units: mm
 time:
-  end: 20.0e-6
+  end: 66.0e-6
 output:
-  interval: 0.05e-6
+  interval: 0.5e-6
 materials:
   steel:
     density: 7850
@@ -32,7 +39,7 @@ materials:
 bodies:
   bar:
     material: steel
-    shape: {type: box, min: [0, 0.0005], max: [4, 40.0005]}  # 0.5 um gap to the wall
+    shape: {type: box, min: [0, 0.0005], max: [4, 160.0005]}  # 0.5 um gap to the wall
     spacing: 0.25
     h_over_spacing: 1.5
     velocity: [0, -10]
@@ -40,6 +47,8 @@ targets:
   wall:
     shape: {type: plane, point: [0, 0], normal: [0, 1]}
 effects:
+  kernel: wendland_c2
   energy: true
+  correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: true

@@ -23,10 +23,14 @@
 # 1 - 2 ln 2: about 7 % per unit of c, the measured 16.44 us between them. The 10 %
 # tolerance covers that uncertainty, not more.
 # Kinetic-energy restitution (v_out/V)^2 from the body's mean velocity after separation,
-# > 0.95 required, with no artificial viscosity. Plain kernel (the reproducing-kernel
-# correction without viscosity is unstable, see elastic_bar.yaml). Particles on rings
-# (a smooth circle). output.interval 0.05 us: duration from the first to the last history
-# row with a contact force, edges midway between rows (+-0.05 us, 0.3 %).
+# > 0.95 required, with no artificial viscosity. The scheme of elastic_bar.yaml: the
+# reproducing-kernel correction with the consistent internal force and the Wendland C2
+# kernel. With the cubic spline at h = 1.5 dx (its inflection point at the nearest
+# neighbour) the compressed contact zone went unstable and 12 % of the energy was left in
+# particle-scale noise (restitution 0.868, plain kernel); with Wendland C2 0.962 (plain) and
+# 0.953 (this scheme; duration 15.89 us against 16.45 with the plain kernel). Particles on
+# rings (a smooth circle). output.interval 0.05 us: duration from the first to the last
+# history row with a contact force, edges midway between rows (+-0.05 us, 0.3 %).
 name: hertz_cylinder
 dimension: 2
 units: mm
@@ -53,6 +57,8 @@ targets:
   floor:
     shape: {type: plane, point: [0, 0], normal: [0, 1]}
 effects:
+  kernel: wendland_c2
   energy: true
+  correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: true

@@ -91,6 +91,10 @@ struct ArtificialViscosity {  // Monaghan
 };
 struct KernelCorrection {  // reproducing-kernel correction, eqs (5)-(8), used as (19)-(21)
   double max_condition = 1e8;  // a moment matrix worse than this falls back to the plain kernel
+  // false: the internal force keeps the plain kernel (eq (19), the paper). true: the force is
+  // the exact adjoint of the corrected velocity gradient (momentum.cpp), so the internal force
+  // and the stress power balance and the scheme conserves energy without viscosity.
+  bool consistent_momentum = false;
 };
 struct BoundaryDetection {  // colour sum, eq. (25)
   double threshold = 0.85;

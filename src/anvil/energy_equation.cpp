@@ -15,7 +15,7 @@ namespace anvil {
 // a thin 3-D body (cases/hard/: tiny_triangles 43 %, long_run 62 %). The stress update still
 // uses the corrected strain rate.
 // In time (integrator.cpp) the stress is the mean of the step's two ends, sigma^n (saved by
-// advance_state as stress_at_start) and sigma^{n+1}, and v is v^{n+1/2}: the forces a^n and
+// advance_state with rho^n) and sigma^{n+1}, and v is v^{n+1/2}: the forces a^n and
 // a^{n+1} that the two half kicks apply do, pair by pair, the work this heating takes (up to
 // the move of the kernel gradient over the step, O(dt^2)), so the energy balance does not drift.
 template <int Dim>
@@ -27,7 +27,7 @@ void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
-    s[i] = 0.5 * (p.stress_at_start[i] + sigma / (p.rho[i] * p.rho[i]));
+    s[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) + sigma / (p.rho[i] * p.rho[i]));
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
@@ -41,6 +41,24 @@ void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   }
 }
 
+// With the consistent momentum (momentum.cpp) the force is the adjoint of the corrected
+// velocity gradient L_i of velocity_gradient.cpp, and eq (3) takes its plain form
+//   de_i/dt = sigma_i : L_i / rho_i,
+// the step's mean of sigma/rho with the L of v^{n+1/2}; sum m de is then minus the work of
+// that force, pair by pair.
+template <int Dim>
+void energy_equation_consistent(Particles<Dim>& p) {
+  using Mat = typename Particles<Dim>::Mat;
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    const Mat t = 0.5 * (p.sigma_start[i] / p.rho_start[i] + sigma / p.rho[i]);
+    p.de[i] += (t.array() * p.L[i].array()).sum();
+  }
+}
+
+template void energy_equation_consistent<2>(Particles<2>&);
+template void energy_equation_consistent<3>(Particles<3>&);
 template void energy_equation<2>(Particles<2>&, const NeighbourList<2>&);
 template void energy_equation<3>(Particles<3>&, const NeighbourList<3>&);
 

@@ -34,12 +34,12 @@ void kick_drift(Particles<Dim>& p, double dt) {
 template <int Dim>
 void advance_state(Particles<Dim>& p, double dt) {
   using Mat = typename Particles<Dim>::Mat;
-  const bool energy = !p.stress_at_start.empty();
+  const bool energy = !p.sigma_start.empty();
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
     if (energy) {
-      const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
-      p.stress_at_start[i] = sigma / (p.rho[i] * p.rho[i]);
+      p.sigma_start[i] = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+      p.rho_start[i] = p.rho[i];
       p.e_start[i] = p.e[i];
       p.e[i] += dt * p.de[i];
       p.de[i] = 0.0;
@@ -52,7 +52,7 @@ void advance_state(Particles<Dim>& p, double dt) {
 template <int Dim>
 void kick(Particles<Dim>& p, double dt) {
   const double half = 0.5 * dt;
-  const bool energy = !p.stress_at_start.empty();
+  const bool energy = !p.sigma_start.empty();
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
     p.v[i] += half * p.a[i];

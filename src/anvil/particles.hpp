@@ -64,8 +64,8 @@ struct Particles {
   std::vector<double> drho, de;
   std::vector<Mat3> dS;
   // ---- the leapfrog's values at the step's start (integrator.cpp), with the energy equation ----
-  std::vector<double> e_start;       // e^n
-  std::vector<Mat> stress_at_start;  // sigma^n / rho^n^2
+  std::vector<double> e_start, rho_start;  // e^n, rho^n
+  std::vector<Mat> sigma_start;            // sigma^n
 
   // ---- effect fields: empty unless the effect's module allocates them ----
   std::vector<double> plastic_strain, plastic_strain_rate;  // plasticity
@@ -100,7 +100,7 @@ struct Particles {
     f("h", h), f("spacing", spacing), f("body", body), f("id", id), f("x_at_build", x_at_build);
     f("p", p), f("c", c), f("L", L), f("strain_rate", strain_rate), f("spin", spin);
     f("a", a), f("drho", drho), f("de", de), f("dS", dS);
-    f("e_start", e_start), f("stress_at_start", stress_at_start);
+    f("e_start", e_start), f("rho_start", rho_start), f("sigma_start", sigma_start);
     f("plastic_strain", plastic_strain), f("plastic_strain_rate", plastic_strain_rate);
     f("temperature", temperature), f("colour_ratio", colour_ratio), f("is_boundary", is_boundary);
     f("contact_force", contact_force), f("penetration", penetration);

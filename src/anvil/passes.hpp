@@ -34,6 +34,10 @@ void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials);
 // momentum.cpp, eq (2) without Pi: the internal force with the plain kernel.
 template <int Dim>
 void momentum(Particles<Dim>& p, const NeighbourList<Dim>& nl);
+// With correction.momentum: consistent, the adjoint of the corrected velocity gradient.
+template <int Dim>
+void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
+                         const CorrectionCoefficients<Dim>& rk);
 
 // artificial_viscosity.cpp: the Pi_ij terms of eqs (2) and (3). Adds to a; the heating
 // (1/2 sum_j m_j Pi_ij v_ij . grad W_ij) goes to viscous_heating and, with the energy
@@ -51,6 +55,9 @@ void artificial_stress(Particles<Dim>& p, const NeighbourList<Dim>& nl,
 // energy_equation.cpp, eq (3) without Pi: de_i/dt from pressure work and S:epsdot / rho.
 template <int Dim>
 void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl);
+// With correction.momentum: consistent, de_i/dt = sigma_i : L_i / rho_i (the corrected L).
+template <int Dim>
+void energy_equation_consistent(Particles<Dim>& p);
 
 // boundary_detection.cpp, eq (25): colour sum over the plain kernel.
 template <int Dim>

@@ -326,7 +326,8 @@ class SphSolver final : public Solver {
 
     if (fx.energy) {
       p.e_start.assign(n, 0.0);
-      p.stress_at_start.assign(n, Particles<Dim>::Mat::Zero());
+      p.rho_start.assign(n, 0.0);
+      p.sigma_start.assign(n, Particles<Dim>::Mat::Zero());
     }
 
     // The step, in order (the staggered leapfrog of integrator.cpp): v to the half step and
@@ -366,7 +367,11 @@ class SphSolver final : public Solver {
       });
     if (heating) add("heating", false, [this] { heat_from_plastic_work(p_, cfg_.materials, dt_); });
     add("equation_of_state", true, [this] { update_pressure(p_, cfg_.materials); });
-    add("momentum", true, [this] { momentum(p_, nl_); });
+    const bool consistent = fx.correction && cfg_.effects.correction->consistent_momentum;
+    if (consistent)
+      add("momentum", true, [this] { momentum_consistent(p_, nl_, rk_); });
+    else
+      add("momentum", true, [this] { momentum(p_, nl_); });
     if (fx.viscosity)
       add("artificial_viscosity", true, [this] {
         artificial_viscosity(p_, nl_, *cfg_.effects.viscosity, cfg_.effects.energy.has_value());
@@ -375,7 +380,12 @@ class SphSolver final : public Solver {
       add("artificial_stress", true, [this] {
         artificial_stress(p_, nl_, *cfg_.effects.artificial_stress, cfg_.effects.kernel);
       });
-    if (fx.energy) add("energy_equation", true, [this] { energy_equation(p_, nl_); });
+    if (fx.energy) {
+      if (consistent)
+        add("energy_equation", true, [this] { energy_equation_consistent(p_); });
+      else
+        add("energy_equation", true, [this] { energy_equation(p_, nl_); });
+    }
     if (contact)
       add("penalty_contact", true, [this] {
         // Evaluated at the end of the step, t^{n+1} (time_ advances after the stages; the

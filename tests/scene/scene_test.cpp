@@ -210,6 +210,19 @@ TEST_F(SceneFile, ViscositySwitchIsOffUnlessCompression) {
   EXPECT_EQ(errors[0].key, "effects.viscosity.switch");
 }
 
+TEST_F(SceneFile, CorrectionMomentumIsPlainUnlessConsistent) {
+  const auto correction = [](const Scene& s) { return *s.config.effects.correction; };
+  std::string text = valid_scene;
+  ASSERT_NE(text.find("correction: true"), std::string::npos);
+  EXPECT_FALSE(correction(load_scene(write(text))).consistent_momentum);  // the paper's eq (19)
+  text.replace(text.find("correction: true"), 16, "correction: {momentum: consistent}");
+  EXPECT_TRUE(correction(load_scene(write(text))).consistent_momentum);
+  text.replace(text.find("momentum: consistent"), 20, "momentum: corrected");
+  const auto errors = errors_of(text);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "effects.correction.momentum");
+}
+
 TEST_F(SceneFile, PoissonRatioOutsideItsRangeIsRefused) {
   std::string text = valid_scene;
   text.replace(text.find("shear_modulus: 77.0e9"), 21, "youngs_modulus: 200.0e9\n    poisson_ratio: 0.5");

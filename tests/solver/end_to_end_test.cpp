@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace anvil {
 namespace {
@@ -439,6 +440,67 @@ TEST(Leapfrog, UndampedElasticBarKeepsItsEnergy2D) {
   EXPECT_GT(in_contact, 100) << "the bar never hit the wall";
   EXPECT_LT(worst, 0.005);
   EXPECT_LT(highest, 1.005 * e0);
+}
+
+// The same undamped bar with the kernel correction on. With the paper's plain-kernel force
+// (eq (19)) against the corrected strain rate the two are not adjoint and the run does not
+// survive (measured: the kinetic energy grows a thousandfold within 4 us and the step
+// collapses); with correction.momentum: consistent (momentum.cpp) the force is the adjoint of
+// the corrected velocity gradient and the energy is kept as by the plain kernel: 0.5 %, as
+// above. Also the first half of the contact with the correction on: the contact stress is
+// rho c v of the plane-strain bar to 3 % (8 particles across; the plain kernel is 2.5-6 % low
+// at every resolution, cases/validation/README.md).
+TEST(Correction, ConsistentMomentumKeepsAnUndampedBarsEnergy2D) {
+  auto bar = [](bool consistent) {
+    SimulationConfig c = block_on_plane(2, 10.0, false);
+    c.effects.viscosity.reset();
+    c.effects.correction->consistent_momentum = consistent;
+    c.effects.kernel = KernelType::wendland_c2;
+    BodyParticles b = test::box_body(2, Vec3(0, 0.5e-6, 0), Vec3(2e-3, 20e-3 + 0.5e-6, 0), 0.25e-3);
+    b.velocity = Vec3(0, -10.0, 0);
+    c.bodies = {b};
+    c.time.end_time = 30e-6;
+    return c;
+  };
+  {
+    const SimulationConfig c = bar(false);
+    const auto s = Solver::create(c);
+    const double e0 = s->energy().kinetic + s->energy().internal;
+    bool failed = false;
+    try {
+      while (s->time() < c.time.end_time * (1 - 1e-12)) {
+        s->step();
+        if (!(s->energy().kinetic < 2.0 * e0)) break;
+      }
+    } catch (const std::runtime_error&) {
+      failed = true;
+    }
+    EXPECT_TRUE(failed || !(s->energy().kinetic < 2.0 * e0)) << "the paper's force stayed stable";
+  }
+  const SimulationConfig c = bar(true);
+  const auto s = Solver::create(c);
+  const double e0 = s->energy().kinetic + s->energy().internal;
+  const Material& m = c.materials[0];
+  const double E = youngs_modulus(m), K = bulk_modulus(m), G = m.shear_modulus;
+  const double nu = (3 * K - 2 * G) / (2 * (3 * K + G));
+  const double rho_c_v = std::sqrt(E * m.density / (1 - nu * nu)) * 10.0;
+  double worst = 0, highest = 0;
+  std::vector<double> plateau;
+  while (s->time() < c.time.end_time * (1 - 1e-12)) {
+    s->step();
+    ASSERT_TRUE(std::isfinite(s->energy().kinetic));
+    worst = std::max(worst, s->energy().balance_error);
+    highest = std::max(highest, s->energy().kinetic + s->energy().internal);
+    if (s->time() > 1.5e-6 && s->time() < 6e-6) plateau.push_back(-s->reactions().at(0).force.y() / 2e-3);
+  }
+  std::sort(plateau.begin(), plateau.end());
+  const double sigma = plateau.at(plateau.size() / 2);
+  std::printf("corrected, consistent force: worst balance error %.3g, highest energy %.6f of the "
+              "initial, contact stress %.4g MPa against rho c v %.4g MPa\n",
+              worst, highest / e0, sigma / 1e6, rho_c_v / 1e6);
+  EXPECT_LT(worst, 0.005);
+  EXPECT_LT(highest, 1.005 * e0);
+  EXPECT_NEAR(sigma, rho_c_v, 0.03 * rho_c_v);
 }
 
 // Oblique impact with Coulomb friction, mu = 0.1: the bottom layer slides through the whole

@@ -1,8 +1,11 @@
 // Eq (3) against eq (2): the heating of the energy equation is the negative of the work of the
 // internal forces pair by pair, so sum m (v^2/2 + e) is conserved by the right-hand sides
 // whatever the stresses, velocities and densities (the kernel correction, which changes
-// the strain rate, no longer enters this balance).
+// the strain rate, no longer enters this balance). With correction.momentum: consistent the
+// force is the adjoint of the corrected velocity gradient and eq (3) is sigma : L / rho: the
+// same balance holds, and the force still conserves linear momentum.
 #include "anvil/passes.hpp"
+#include "anvil/rk_correction.hpp"
 #include "support.hpp"
 
 #include <gtest/gtest.h>
@@ -12,15 +15,17 @@
 namespace anvil {
 namespace {
 
+// A disordered lattice with random velocities, densities, pressures and deviatoric stresses;
+// the step's start equal to its end, so the mean stress of the step is sigma itself.
 template <int Dim>
-void heating_balances_force_work() {
+Particles<Dim> random_state(unsigned seed) {
   const double dx = 1e-3;
   const Vec3 hi = Dim == 2 ? Vec3(12e-3, 8e-3, 0) : Vec3(6e-3, 5e-3, 4e-3);
   auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), 7850.0);
-  std::mt19937 rng(3);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (std::size_t i = 0; i < p.owned; ++i) {
-    for (int d = 0; d < Dim; ++d) p.x[i][d] += 0.2 * dx * u(rng);  // a disordered lattice
+    for (int d = 0; d < Dim; ++d) p.x[i][d] += 0.2 * dx * u(rng);
     for (int d = 0; d < Dim; ++d) p.v[i][d] = 50.0 * u(rng);
     p.rho[i] = 7850.0 * (1 + 0.05 * u(rng));
     p.p[i] = 1e9 * u(rng);
@@ -29,31 +34,82 @@ void heating_balances_force_work() {
     p.S[i] = a + a.transpose();
     p.S[i] -= p.S[i].trace() / 3.0 * Mat3::Identity();
   }
-  // The step's start equal to its end, so the mean stress of the step is sigma itself.
-  p.stress_at_start.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    using Mat = typename Particles<Dim>::Mat;
-    p.stress_at_start[i] = (p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity()) /
-                           (p.rho[i] * p.rho[i]);
+  using Mat = typename Particles<Dim>::Mat;
+  p.sigma_start.resize(p.size());
+  p.rho_start = p.rho;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.sigma_start[i] = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+  return p;
+}
+
+struct Balance {
+  double work = 0, heating = 0, scale = 0, momentum = 0, momentum_scale = 0;
+};
+template <int Dim>
+Balance balance(const Particles<Dim>& p) {
+  Balance b;
+  typename Particles<Dim>::Vec total = Particles<Dim>::Vec::Zero();
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    b.work += p.m[i] * p.v[i].dot(p.a[i]);
+    b.heating += p.m[i] * p.de[i];
+    b.scale += std::abs(p.m[i] * p.v[i].dot(p.a[i]));
+    total += p.m[i] * p.a[i];
+    b.momentum_scale += p.m[i] * p.a[i].norm();
   }
+  b.momentum = total.norm();
+  return b;
+}
+
+template <int Dim>
+void heating_balances_force_work() {
+  auto p = random_state<Dim>(3);
   NeighbourList<Dim> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
   momentum(p, nl);
   energy_equation(p, nl);
-  double work = 0, heating = 0, scale = 0;
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    work += p.m[i] * p.v[i].dot(p.a[i]);
-    heating += p.m[i] * p.de[i];
-    scale += std::abs(p.m[i] * p.v[i].dot(p.a[i]));
-  }
-  ASSERT_GT(scale, 0.0);
+  const Balance b = balance(p);
+  ASSERT_GT(b.scale, 0.0);
   // Round-off of sums over a few thousand pair terms.
-  EXPECT_LT(std::abs(work + heating), 1e-12 * scale) << "work " << work << ", heating " << heating;
+  EXPECT_LT(std::abs(b.work + b.heating), 1e-12 * b.scale) << "work " << b.work << ", heating " << b.heating;
+}
+
+// The consistent force against the corrected velocity gradient: the heating sigma : L / rho
+// is minus the force's work to round-off, and the pair terms cancel in the total force, on
+// a disordered lattice whose every particle near the faces has a one-sided neighbourhood.
+// With the paper's plain-kernel force (eq (19)) and the same corrected L the two differ by
+// tens of percent (checked below, so the test can tell the two apart).
+template <int Dim>
+void consistent_force_balances_stress_power() {
+  auto p = random_state<Dim>(5);
+  NeighbourList<Dim> nl;
+  nl.build(p.x, p.h, p.owned, 2.0);
+  nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
+  CorrectionCoefficients<Dim> rk;
+  compute_kernel_correction(p, nl, 1e8, rk);
+  ASSERT_EQ(rk.fallbacks, 0u);
+  velocity_gradient(p, CorrectedKernel<Dim>{nl, rk});
+  momentum_consistent(p, nl, rk);
+  energy_equation_consistent(p);
+  const Balance b = balance(p);
+  ASSERT_GT(b.scale, 0.0);
+  EXPECT_LT(std::abs(b.work + b.heating), 1e-12 * b.scale) << "work " << b.work << ", heating " << b.heating;
+  EXPECT_LT(b.momentum, 1e-12 * b.momentum_scale);
+
+  for (auto& a : p.a) a.setZero();
+  momentum(p, nl);  // the paper's force with the same corrected heating: no balance
+  const Balance plain = balance(p);
+  EXPECT_GT(std::abs(plain.work + b.heating), 0.05 * b.scale);
 }
 
 TEST(EnergyEquation, HeatingBalancesInternalForceWork2D) { heating_balances_force_work<2>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork3D) { heating_balances_force_work<3>(); }
+TEST(EnergyEquation, ConsistentForceBalancesCorrectedStressPower2D) {
+  consistent_force_balances_stress_power<2>();
+}
+TEST(EnergyEquation, ConsistentForceBalancesCorrectedStressPower3D) {
+  consistent_force_balances_stress_power<3>();
+}
 
 }  // namespace
 }  // namespace anvil

@@ -2,11 +2,11 @@
 # the Taylor bars four times), through the real CLI, checked by tools/validate --quick
 # against the published references with the looser tolerances listed in tools/validate
 # (CHECKS, third entry), each run well under a minute. Why looser: at half the resolution
-#   elastic_bar: the bar is 8 particles wide and the plain kernel's free-surface deficiency
-#     softens it: plateau stress -5.9 %, duration +7.6 %, rebound -2.8 % (at the full
-#     resolution -2.5 %, +2.5 %, -3.3 %), so 8 %, 10 %, 5 %;
+#   elastic_bar: none: 8 particles across, the corrected kernel with the consistent force
+#     gives plateau stress -0.2 %, duration -0.9 %, rebound -1.6 % (full resolution +0.7 %,
+#     -0.9 %, -1.5 %), so the full 3 %, 3 %, 3 %;
 #   hertz_cylinder: the contact semi-width is 1.5 spacings, the penalty compliance is a
-#     larger share of the approach: duration +12.5 % (15 %), restitution 0.93 (>= 0.90).
+#     larger share of the approach: duration +6.2 % (10 %), restitution 0.929 (>= 0.90).
 # The Taylor bars run four times as coarse (D0/4: 4 particles across, ~160 particles, about a
 # second): the kernel's support spans the bar's radius and the footprint is read off a
 # lattice of 1.9 mm, so at that spacing (measured) the final length is off by -4 .. +10 % and

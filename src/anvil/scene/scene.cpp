@@ -418,6 +418,7 @@ class Parser {
     if (auto r = switch_on(effects, "correction")) {
       KernelCorrection kc;
       kc.max_condition = r->number("max_condition", kc.max_condition, {1.0, 1e16, true, false});
+      kc.consistent_momentum = r->choice("momentum", {"plain", "consistent"}, "plain") == "consistent";
       r->finish();
       e.correction = kc;
     }
