@@ -61,7 +61,7 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
   for (std::size_t i = 0; i < p.owned; ++i) {
     Vec acc = Vec::Zero();
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
+      const std::size_t j = nl.j[k];  // j < owned: the coefficients exist for owned particles only
       const Vec xji = p.x[j] - p.x[i];
       // grad_j Wt_ji = (grad A_j + (grad b_j)^T x_ji + b_j) W + (A_j + b_j . x_ji) grad_j W_ji,
       // with W_ji = W_ij and grad_j W_ji = f x_ji.
