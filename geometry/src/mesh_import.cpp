@@ -79,6 +79,15 @@ void check_finite(const std::vector<Vec3>& vertices, const std::string& source) 
         "{}: {} of {} vertices have NaN or infinite coordinates (the first is vertex {}: {}); "
         "the exporter wrote invalid numbers, repair or re-export the mesh",
         source, bad, vertices.size(), first, format_vec(vertices[first])));
+  // Beyond any tool in any length unit (1e9 mm is 1000 km): a damaged file. Such coordinates
+  // also make CGAL's exact predicates crawl (the fuzzer's 26-s inside test of a 1e34 sliver).
+  constexpr double limit = 1e9;
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    if (vertices[i].cwiseAbs().maxCoeff() > limit)
+      throw GeometryError(fmt::format(
+          "{}: vertex {} is at {}, beyond 1e9 in the file's length unit; the file is damaged or "
+          "not a mesh of a tool, repair or re-export it",
+          source, i, format_vec(vertices[i])));
 }
 
 std::vector<Vec3> placed(const std::vector<Vec3>& vertices, const Placement& placement) {

@@ -169,6 +169,13 @@ TEST(MeshImport, BadFilesAreRefusedWithTheFileAndTheProblem) {
   EXPECT_NE(e3.find("NaN or infinite"), std::string::npos) << e3;
   EXPECT_NE(e3.find("vertex 2"), std::string::npos) << e3;
 
+  // Finite but absurd: a coordinate of 1e30 (the fuzzer's binary PLY had 1e34).
+  const auto huge = temp_file("huge.obj");
+  std::ofstream(huge) << "v 0 0 0\nv 1 0 0\nv 0 1e30 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+  const std::string e6 = error_of([&] { load_mesh_target(huge); });
+  EXPECT_NE(e6.find("beyond 1e9"), std::string::npos) << e6;
+  EXPECT_NE(e6.find("vertex 2"), std::string::npos) << e6;
+
   const auto flat = temp_file("flat.obj");
   std::ofstream(flat) << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
   EXPECT_NE(error_of([&] { load_mesh_target(flat); }).find("no usable triangle"), std::string::npos);
