@@ -59,15 +59,15 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
+    const auto kernel_i = CorrectedKernel<Dim>{nl, rk}.row(i);
     Vec acc = Vec::Zero();
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
       const std::size_t j = nl.j[k];  // j < owned: the coefficients exist for owned particles only
-      const Vec xji = p.x[j] - p.x[i];
-      // grad_j Wt_ji = (grad A_j + (grad b_j)^T x_ji + b_j) W + (A_j + b_j . x_ji) grad_j W_ji,
-      // with W_ji = W_ij and grad_j W_ji = f x_ji.
-      const double C = rk.A[j] + rk.b[j].dot(xji);
-      const Vec gji = (rk.dA[j] + rk.db[j].transpose() * xji + rk.b[j]) * nl.w[k] + C * nl.f[k] * xji;
-      acc += volume[j] * (sigma[i] * rk.gradient[k] - sigma[j] * gji);
+      const Vec xij = p.x[i] - p.x[j];
+      // grad_j Wt_ji from j's coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji.
+      const Vec gij = kernel_i.gradient(k, xij);
+      const Vec gji = rk.gradient(j, nl.w[k], nl.f[k], (-xij).eval());
+      acc += volume[j] * (sigma[i] * gij - sigma[j] * gji);
     }
     p.a[i] += acc / p.rho[i];  // V_i / m_i
   }

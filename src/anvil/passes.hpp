@@ -15,13 +15,10 @@
 
 namespace anvil {
 
-// continuity.cpp, eq (1) (corrected: eq (19)): drho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij.
+// velocity_gradient.cpp, one pair loop: L (corrected: eq (20)), strain rate (L + L^T)/2,
+// spin (L - L^T)/2, and eq (1) (corrected: eq (19)), drho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij.
 template <int Dim, class K>
-void continuity(Particles<Dim>& p, const K& kernel);
-
-// velocity_gradient.cpp (corrected: eq (20)): L, strain rate (L + L^T)/2, spin (L - L^T)/2.
-template <int Dim, class K>
-void velocity_gradient(Particles<Dim>& p, const K& kernel);
+void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel);
 
 // pressure.cpp: p and the bulk sound speed from each body's equation of state.
 template <int Dim>

@@ -10,19 +10,66 @@
 
 namespace anvil {
 
+namespace {
+
+// The moment sums of one particle, in unique entries. With q = [1, (x_i - x_j)/h_i] and
+// grad W_ij = f_ij (x_i - x_j) = f_ij h_i q_tail,
+//     M      = sum_j V_j W_ij q q^T                                        (5)
+//     dM/dx^k = sum_j V_j [W_ij (e_k q^T + q e_k^T) / h_i + f_ij h_i q_k q q^T]
+// (e_k the unit vector of entry k >= 1). The first bracket is (e_k M_0^T + M_0 e_k^T) / h_i,
+// M_0 = M's first column, so only two symmetric tensors are summed per pair:
+//     SW = sum_j V_j W_ij q_a q_b        (a <= b),
+//     SF = sum_j V_j f_ij q_a q_b q_c    (a <= b <= c, except a = b = c = 0).
+// Each is a plain array updated by one multiply-add per entry, so the pair loop keeps its
+// accumulators in registers and vectorises; the full matrices are rebuilt once per particle.
+template <int Dim>
+struct MomentLayout {
+  static constexpr int n = Dim + 1;
+  static constexpr int n2 = n * (n + 1) / 2;
+  static constexpr int n3 = n * (n + 1) * (n + 2) / 6 - 1;
+  std::array<std::array<int, n>, n> of2{};                  // (a, b) -> SW entry
+  std::array<std::array<std::array<int, n>, n>, n> of3{};   // (a, b, c) -> SF entry, -1 for 000
+  std::array<int, n2> a2{}, b2{};                           // SW entry -> (a, b), a <= b
+  std::array<int, n3> ab3{}, c3{};                          // SF entry -> SW entry of (a, b), c
+  constexpr MomentLayout() {
+    int t = 0;
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a <= b; ++a) {
+        of2[a][b] = of2[b][a] = t;
+        a2[t] = a;
+        b2[t] = b;
+        ++t;
+      }
+    t = 0;
+    for (int c = 0; c < n; ++c)
+      for (int b = 0; b <= c; ++b)
+        for (int a = 0; a <= b; ++a) {
+          const int e = c == 0 ? -1 : t++;
+          of3[a][b][c] = of3[a][c][b] = of3[b][a][c] = e;
+          of3[b][c][a] = of3[c][a][b] = of3[c][b][a] = e;
+          if (e >= 0) {
+            ab3[e] = of2[a][b];
+            c3[e] = c;
+          }
+        }
+  }
+};
+
+}  // namespace
+
 template <int Dim>
 void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
                                double max_condition, CorrectionCoefficients<Dim>& out) {
-  using Vec = Eigen::Matrix<double, Dim, 1>;
   using P = Eigen::Matrix<double, Dim + 1, 1>;
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
+  using L = MomentLayout<Dim>;
+  static constexpr L layout;
   const std::size_t n = p.owned;
   out.A.resize(n);
   out.b.resize(n);
   out.dA.resize(n);
   out.db.resize(n);
   out.fallback.resize(n);
-  out.gradient.resize(nl.pairs());
   std::size_t fallbacks = 0;
   std::vector<double> volume(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
@@ -30,57 +77,54 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
 #pragma omp parallel for schedule(static) reduction(+ : fallbacks) if (threaded(p.owned))
   for (std::size_t i = 0; i < n; ++i) {
     const double hi = p.h[i];
-    M mom = M::Zero();
-    std::array<M, Dim> dmom;
-    for (auto& d : dmom) d.setZero();
-    // dM/dx^k = sum_j V_j [W (e_k q^T + q e_k^T) + dW/dx^k q q^T], e_k = unit k+1 over h_i.
-    // M and dM/dx^k are symmetric: only the upper triangles are summed (each entry by the
-    // same operations as a full sum would use), the lower ones are mirrored after the loop.
-    auto add = [&](double V, const P& q, double w, const Vec& gradw) __attribute__((always_inline)) {
-      const double Vw = V * w;
-      const double vw = V * w / hi;
-      std::array<double, Dim> Vg;
-      for (int k = 0; k < Dim; ++k) Vg[k] = V * gradw[k];
-      for (int b = 0; b <= Dim; ++b)
-        for (int a = 0; a <= b; ++a) {
-          const double qq = q[a] * q[b];
-          mom(a, b) += Vw * qq;
-          for (int k = 0; k < Dim; ++k) {
-            double d = dmom[k](a, b) + Vg[k] * qq;
-            if (a == k + 1) d += vw * q[b];
-            if (b == k + 1) d += vw * q[a];
-            dmom[k](a, b) = d;
-          }
-        }
-    };
-    // Self term: P_ii = [1, 0] and W(0); grad W(0) = 0, but dP/dx_i is not zero.
-    P self = P::Zero();
-    self[0] = 1.0;
-    add(volume[i], self, nl.w_self[i], Vec::Zero());
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      const Vec xij = p.x[i] - p.x[j];
-      P q;
-      q[0] = 1.0;
-      q.template tail<Dim>() = xij / hi;
-      add(volume[j], q, nl.w[k], nl.f[k] * xij);
-    }
-    for (int b = 1; b <= Dim; ++b)
-      for (int a = 0; a < b; ++a) {
-        mom(b, a) = mom(a, b);
-        for (auto& d : dmom) d(b, a) = d(a, b);
-      }
-    // grad_i Wt_ij = (grad A_i + (grad b_i)^T x_ij + b_i) W_ij + (A_i + b_i . x_ij) grad W_ij.
-    auto store_gradients = [&] {
+    const double inv_h = 1.0 / hi;
+    std::array<double, L::n2> sw{};
+    std::array<double, L::n3> sf{};
+    // Self term: q_ii = [1, 0], W(0), grad W(0) = 0.
+    sw[0] = volume[i] * nl.w_self[i];
+    // Two sweeps over the neighbours, each with about half the accumulators: with all 29 of
+    // the 3-D sums live at once the 16 SSE registers spill, and the spills (scalar stores
+    // reloaded as vectors) stall; the second sweep re-reads data already in L1.
+    auto sweep = [&]<int t0, int t1, bool with_sw>() __attribute__((always_inline)) {
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const Vec xij = p.x[i] - p.x[nl.j[k]];
-        const double w = nl.w[k];
-        const double C = out.A[i] + out.b[i].dot(xij);
-        out.gradient[k] = (out.dA[i] + out.db[i].transpose() * xij + out.b[i]) * w + C * nl.f[k] * xij;
+        const std::size_t j = nl.j[k];
+        std::array<double, L::n> q;
+        q[0] = 1.0;
+        for (int d = 0; d < Dim; ++d) q[d + 1] = (p.x[i][d] - p.x[j][d]) * inv_h;
+        std::array<double, L::n2> qq;
+        for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
+        if constexpr (with_sw) {
+          const double Vw = volume[j] * nl.w[k];
+          for (int t = 0; t < L::n2; ++t) sw[t] += Vw * qq[t];
+        }
+        const double Vf = volume[j] * nl.f[k];
+        for (int t = t0; t < t1; ++t) sf[t] += Vf * (qq[layout.ab3[t]] * q[layout.c3[t]]);
       }
     };
-
-    const Eigen::SelfAdjointEigenSolver<M> eig(mom, Eigen::EigenvaluesOnly);
+    constexpr int split = Dim == 2 ? L::n3 : L::n3 / 2;
+    sweep.template operator()<0, split, true>();
+    if constexpr (split < L::n3) sweep.template operator()<split, L::n3, false>();
+    M mom;
+    std::array<M, Dim> dmom;
+    for (int b = 0; b <= Dim; ++b)
+      for (int a = 0; a <= Dim; ++a) {
+        mom(a, b) = sw[layout.of2[a][b]];
+        for (int k = 0; k < Dim; ++k) dmom[k](a, b) = hi * sf[layout.of3[k + 1][a][b]];
+      }
+    for (int k = 0; k < Dim; ++k)
+      for (int a = 0; a <= Dim; ++a) {
+        dmom[k](k + 1, a) += mom(0, a) * inv_h;
+        dmom[k](a, k + 1) += mom(0, a) * inv_h;
+      }
+    // The condition number from the eigenvalues. For the 3x3 of 2-D, Eigen's closed form
+    // costs a third of the iterative solve; its absolute error is of order 1e-15 lmax, so the
+    // ratio is good to about 1e-15 x the condition (1e-7 at the default limit, 1e8): the
+    // fallback decision can differ from the iterative one only within that of the limit.
+    Eigen::SelfAdjointEigenSolver<M> eig;
+    if constexpr (Dim == 2)
+      eig.computeDirect(mom, Eigen::EigenvaluesOnly);
+    else
+      eig.compute(mom, Eigen::EigenvaluesOnly);
     const double lmin = eig.eigenvalues()[0], lmax = eig.eigenvalues()[Dim];
     const bool ill = !(lmin > 0.0) || !(lmax / lmin < max_condition);
     out.fallback[i] = ill;
@@ -90,7 +134,6 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       out.b[i].setZero();
       out.dA[i].setZero();
       out.db[i].setZero();
-      store_gradients();
       continue;
     }
     const M inv = mom.inverse();
@@ -102,7 +145,6 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       out.dA[i][k] = dc[0];
       out.db[i].col(k) = dc.template tail<Dim>() / hi;
     }
-    store_gradients();
   }
   out.fallbacks = fallbacks;
 }

@@ -21,6 +21,26 @@
 
 namespace anvil {
 
+// grad_i Wt_ij = (grad A_i + (grad b_i)^T x_ij + b_i) W_ij + (A_i + b_i . x_ij) grad W_ij,
+// with grad W_ij = f x_ij. Written per component: Eigen's db^T x here stored two scalars and
+// reloaded them as one vector, a store-forwarding stall that made the pair loops 3x slower.
+template <int Dim>
+inline Eigen::Matrix<double, Dim, 1> corrected_gradient(
+    double A, const Eigen::Matrix<double, Dim, 1>& b, const Eigen::Matrix<double, Dim, 1>& dA,
+    const Eigen::Matrix<double, Dim, Dim>& db, double w, double f,
+    const Eigen::Matrix<double, Dim, 1>& xij) {
+  double C = A;
+  for (int c = 0; c < Dim; ++c) C += b[c] * xij[c];
+  const double Cf = C * f;
+  Eigen::Matrix<double, Dim, 1> g;
+  for (int a = 0; a < Dim; ++a) {
+    double t = dA[a] + b[a];
+    for (int c = 0; c < Dim; ++c) t += db(c, a) * xij[c];
+    g[a] = t * w + Cf * xij[a];
+  }
+  return g;
+}
+
 template <int Dim>
 struct CorrectionCoefficients {
   using Vec = Eigen::Matrix<double, Dim, 1>;
@@ -31,9 +51,13 @@ struct CorrectionCoefficients {
   std::vector<Mat> db;     // db(k, l) = d b_k / d x^l
   std::vector<char> fallback;
   std::size_t fallbacks = 0;  // in the last evaluation
-  // grad_i Wt_ij per pair of the neighbour list: every pass that uses the corrected gradient
-  // reads it rather than rebuilding it.
-  std::vector<Vec> gradient;
+
+  // The corrected gradient of a pair of i's list, evaluated where it is used (about 15 flops
+  // from data the pair loop reads anyway) rather than stored per pair: storing it cost a
+  // pass over all pairs and 16-24 B per pair slot.
+  Vec gradient(std::size_t i, double w, double f, const Vec& xij) const {
+    return corrected_gradient<Dim>(A[i], b[i], dA[i], db[i], w, f, xij);
+  }
 };
 
 // Computes the coefficients of the first `owned` particles; V_j = m_j / rho_j.
@@ -47,6 +71,12 @@ struct PlainKernel {
   const NeighbourList<Dim>& nl;
   double value(std::size_t /*i*/, std::size_t k, const Vec& /*xij*/) const { return nl.w[k]; }
   Vec gradient(std::size_t /*i*/, std::size_t k, const Vec& xij) const { return nl.f[k] * xij; }
+  // The kernel as seen from particle i, for a pair loop over i's neighbours.
+  struct Row {
+    const NeighbourList<Dim>& nl;
+    Vec gradient(std::size_t k, const Vec& xij) const { return nl.f[k] * xij; }
+  };
+  Row row(std::size_t /*i*/) const { return {nl}; }
 };
 
 template <int Dim>
@@ -57,9 +87,21 @@ struct CorrectedKernel {
   double value(std::size_t i, std::size_t k, const Vec& xij) const {  // eqs (7)-(8)
     return (rk.A[i] + rk.b[i].dot(xij)) * nl.w[k];
   }
-  const Vec& gradient(std::size_t /*i*/, std::size_t k, const Vec& /*xij*/) const {
-    return rk.gradient[k];
+  Vec gradient(std::size_t i, std::size_t k, const Vec& xij) const {
+    return rk.gradient(i, nl.w[k], nl.f[k], xij);
   }
+  // Particle i's coefficients held in locals for a loop over its neighbours (the compiler
+  // cannot keep them in registers through the vectors' data pointers).
+  struct Row {
+    const NeighbourList<Dim>& nl;
+    double A;
+    Vec b, dA;
+    Eigen::Matrix<double, Dim, Dim> db;
+    Vec gradient(std::size_t k, const Vec& xij) const {
+      return corrected_gradient<Dim>(A, b, dA, db, nl.w[k], nl.f[k], xij);
+    }
+  };
+  Row row(std::size_t i) const { return {nl, rk.A[i], rk.b[i], rk.dA[i], rk.db[i]}; }
 };
 
 }  // namespace anvil

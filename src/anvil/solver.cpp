@@ -349,15 +349,15 @@ class SphSolver final : public Solver {
     if (fx.boundary)
       add("boundary_detection", true,
           [this] { detect_boundary(p_, nl_, cfg_.effects.boundary->threshold); });
-    // Eqs (19)-(20): continuity and velocity gradient use the corrected kernel when it is on.
-    if (fx.correction) {
-      add("velocity_gradient", true,
-          [this] { velocity_gradient(p_, CorrectedKernel<Dim>{nl_, rk_}); });
-      add("continuity", true, [this] { continuity(p_, CorrectedKernel<Dim>{nl_, rk_}); });
-    } else {
-      add("velocity_gradient", true, [this] { velocity_gradient(p_, PlainKernel<Dim>{nl_}); });
-      add("continuity", true, [this] { continuity(p_, PlainKernel<Dim>{nl_}); });
-    }
+    // Eqs (19)-(20): continuity and velocity gradient, one pair loop, with the corrected
+    // kernel when it is on.
+    if (fx.correction)
+      add("velocity_gradient_continuity", true, [this] {
+        velocity_gradient_and_continuity(p_, CorrectedKernel<Dim>{nl_, rk_});
+      });
+    else
+      add("velocity_gradient_continuity", true,
+          [this] { velocity_gradient_and_continuity(p_, PlainKernel<Dim>{nl_}); });
     add("stress_rate", true, [this] { stress_rate(p_, cfg_.materials); });
     // At start (dt = 0) this only records sigma^0 for the energy equation.
     add("advance_state", true, [this] { advance_state(p_, dt_); });

@@ -28,7 +28,7 @@ double switched_over_plain(const Mat3& G) {
   NeighbourList<3> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
-  velocity_gradient(p, PlainKernel<3>{nl});
+  velocity_gradient_and_continuity(p, PlainKernel<3>{nl});
   const auto heating = [&](bool switched) {
     ArtificialViscosity av;
     av.compression_switch = switched;

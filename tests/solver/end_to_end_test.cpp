@@ -60,7 +60,7 @@ TEST(SolverStages, ElasticOnlyHasNoPlasticity) {
   for (const char* f : {"plastic_strain", "plastic_strain_rate", "temperature", "correction_fallback"})
     EXPECT_FALSE(has(names, f)) << f;
   for (const char* st : {"kick_drift", "neighbours", "boundary_detection", "equation_of_state",
-                         "velocity_gradient", "continuity", "stress_rate", "advance_state", "momentum",
+                         "velocity_gradient_continuity", "stress_rate", "advance_state", "momentum",
                          "artificial_viscosity", "energy_equation", "penalty_contact", "kick",
                          "energy_balance", "time_step"})
     EXPECT_TRUE(has(stages, st)) << st;
@@ -82,7 +82,8 @@ TEST(SolverStages, EffectsAddTheirStagesInOrder) {
   auto pos = [&](const std::string& n) { return std::find(stages.begin(), stages.end(), n) - stages.begin(); };
   EXPECT_LT(pos("kick_drift"), pos("neighbours"));
   EXPECT_LT(pos("neighbours"), pos("kernel_correction"));
-  EXPECT_LT(pos("kernel_correction"), pos("velocity_gradient"));
+  EXPECT_LT(pos("kernel_correction"), pos("velocity_gradient_continuity"));
+  EXPECT_LT(pos("velocity_gradient_continuity"), pos("stress_rate"));
   EXPECT_LT(pos("boundary_detection"), pos("penalty_contact"));
   EXPECT_LT(pos("momentum"), pos("artificial_stress"));
   EXPECT_LT(pos("xsph"), pos("kick"));

@@ -88,7 +88,7 @@ void consistent_force_balances_stress_power() {
   CorrectionCoefficients<Dim> rk;
   compute_kernel_correction(p, nl, 1e8, rk);
   ASSERT_EQ(rk.fallbacks, 0u);
-  velocity_gradient(p, CorrectedKernel<Dim>{nl, rk});
+  velocity_gradient_and_continuity(p, CorrectedKernel<Dim>{nl, rk});
   momentum_consistent(p, nl, rk);
   energy_equation_consistent(p);
   const Balance b = balance(p);

@@ -50,9 +50,9 @@ void evaluate(Disc& d, double theta, double omega, const std::vector<Material>& 
   d.nl.evaluate_kernel(d.p.x, d.p.h, KernelType::cubic_spline);
   if (correct) {
     compute_kernel_correction(d.p, d.nl, 1e8, d.rk);
-    velocity_gradient(d.p, CorrectedKernel<2>{d.nl, d.rk});
+    velocity_gradient_and_continuity(d.p, CorrectedKernel<2>{d.nl, d.rk});
   } else {
-    velocity_gradient(d.p, PlainKernel<2>{d.nl});
+    velocity_gradient_and_continuity(d.p, PlainKernel<2>{d.nl});
   }
   stress_rate(d.p, mats);
 }

@@ -132,6 +132,57 @@ void linear_exact(double dx) {
 TEST(RkCorrection, LinearFieldExact2D) { linear_exact<2>(1.0 / 25); }
 TEST(RkCorrection, LinearFieldExact3D) { linear_exact<3>(1.0 / 10); }
 
+// The coefficients against a brute-force oracle: M_i and dM_i/dx^k summed as full matrices,
+// pair by pair, straight from eqs (5)-(8) (P_ij = [1, x_ij / h_i], dP_ij/dx_i^k = e_{k+1} / h_i,
+// grad W_ij = f x_ij), then [A, h b] = M^{-1} e_0 and d(M^{-1} e_0) = -M^{-1} dM M^{-1} e_0.
+// The solver sums only the unique entries of two symmetric tensors and rebuilds the
+// matrices (rk_correction.cpp); this checks that bookkeeping. Both invert the same M with the
+// same conditioning (~1e2-1e4) and sum ~30-100 terms in a different order: 1e-10 relative
+// to the scale of each coefficient (|A| ~ 1, |b| and |dA| ~ 1/h, |db| ~ 1/h^2).
+template <int Dim>
+void coefficients_match_oracle(double dx) {
+  using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
+  using P = Eigen::Matrix<double, Dim + 1, 1>;
+  const auto c = make_cloud<Dim>(dx, 0.2);
+  double worst = 0;
+  for (std::size_t i = 0; i < c.p.owned; ++i) {
+    const double h = c.p.h[i];
+    M mom = c.p.m[i] / c.p.rho[i] * c.nl.w_self[i] * (P::Unit(0) * P::Unit(0).transpose());
+    std::array<M, Dim> dmom;
+    for (int k = 0; k < Dim; ++k)
+      dmom[k] = c.p.m[i] / c.p.rho[i] * c.nl.w_self[i] / h *
+                (P::Unit(k + 1) * P::Unit(0).transpose() + P::Unit(0) * P::Unit(k + 1).transpose());
+    for (std::size_t n = c.nl.begin(i); n < c.nl.end(i); ++n) {
+      const std::size_t j = c.nl.j[n];
+      const Eigen::Matrix<double, Dim, 1> xij = c.p.x[i] - c.p.x[j];
+      const double V = c.p.m[j] / c.p.rho[j];
+      P q;
+      q << 1.0, xij / h;
+      mom += V * c.nl.w[n] * q * q.transpose();
+      for (int k = 0; k < Dim; ++k) {
+        const P dq = P::Unit(k + 1) / h;
+        dmom[k] += V * (c.nl.w[n] * (dq * q.transpose() + q * dq.transpose()) +
+                        c.nl.f[n] * xij[k] * q * q.transpose());
+      }
+    }
+    const M inv = mom.inverse();
+    const P e = inv.col(0);
+    worst = std::max(worst, std::abs(e[0] - c.rk.A[i]));
+    worst = std::max(worst, (e.template tail<Dim>() / h - c.rk.b[i]).norm() * h);
+    for (int k = 0; k < Dim; ++k) {
+      const P de = -inv * dmom[k] * e;
+      worst = std::max(worst, std::abs(de[0] - c.rk.dA[i][k]) * h);
+      worst = std::max(worst, (de.template tail<Dim>() / h - c.rk.db[i].col(k)).norm() * h * h);
+    }
+  }
+  std::printf("%d-D: %zu particles, worst coefficient difference %.3g (scaled)\n", Dim, c.p.owned,
+              worst);
+  EXPECT_LT(worst, 1e-10);
+}
+
+TEST(RkCorrection, CoefficientsMatchBruteForceSums2D) { coefficients_match_oracle<2>(1.0 / 25); }
+TEST(RkCorrection, CoefficientsMatchBruteForceSums3D) { coefficients_match_oracle<3>(1.0 / 10); }
+
 // Too few neighbours to fix a linear field: the moment matrix is singular, the particle
 // falls back to the plain kernel, and the fallback is counted.
 TEST(RkCorrection, IllConditionedFallsBackToPlainKernel) {
