@@ -30,13 +30,17 @@
 
 namespace {
 
-// A steel block whose underside is half a spacing above the anvil's top face (y = 0), hitting
-// it at 100 m/s: after the first step the bottom layer is in contact, the rest of the step is
-// as in the paper's cases. 2-D: 100 x 100 mm; 3-D: a 60 mm cube; the spacing gives `n`.
+// A steel block hitting the anvil's top face (y = 0) at 100 m/s, its bottom layer of particles
+// 0.51 spacings above the face, just outside the contact radius of half a spacing: after the
+// first two steps (0.008 spacings each) that layer is in contact and the block is stressed
+// from below, so the fingerprint covers stresses and the contact pass does its full work.
+// (With the layer a full spacing above, as before 2026-12-13, the block met the anvil only
+// after about 65 steps: the benchmark steps never reached contact.) 2-D: 100 x 100 mm;
+// 3-D: a 60 mm cube; the spacing gives `n`.
 std::string scene_text(int dim, double n) {
   const double side = dim == 2 ? 100.0 : 60.0;
   const double dx = side / std::pow(n, 1.0 / dim);
-  const double y0 = 0.5 * dx;
+  const double y0 = 0.01 * dx;  // the box's face; particle centres half a spacing inside
   const std::string shape =
       dim == 2 ? fmt::format("{{type: box, min: [{}, {}], max: [{}, {}]}}", -side / 2, y0, side / 2,
                              y0 + side)
@@ -117,7 +121,8 @@ void run(benchmark::State& state, int dim, double n, int threads) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
   const auto solver = make_solver(dim, n);
-  solver->step();  // into contact; first touch of every buffer
+  solver->step();  // first touch of every buffer
+  solver->step();  // into contact
   solver->time_stages(true);
   for (auto _ : state) solver->step();
   omp_set_num_threads(before);
