@@ -33,7 +33,11 @@ namespace anvil::output {
 
 // Bumped whenever what a checkpoint holds changes meaning (a renamed entry, a new kind of
 // state); a checkpoint of another version is refused with a message that says so.
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+//   1: the first format.
+//   2: the staggered leapfrog integrator (main fc08043): the solver's state lost v_half,
+//      rho_half and S_half and gained rho_start and sigma_start. Version-1 checkpoints were
+//      refused by the resolved scene's hash instead, with a message blaming a changed scene.
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 
 struct CheckpointHeader {
   std::uint32_t format_version = checkpoint_format_version;
