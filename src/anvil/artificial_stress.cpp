@@ -20,7 +20,7 @@ void artificial_stress(Particles<Dim>& p, const NeighbourList<Dim>& nl,
   std::vector<double> w_ref(n);
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < n; ++i) {
-    const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    const Mat sigma = p.total_stress(i);
     const Eigen::SelfAdjointEigenSolver<Mat> eig(sigma);
     Vec r = Vec::Zero();
     for (int d = 0; d < Dim; ++d) {

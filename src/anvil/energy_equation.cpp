@@ -26,7 +26,7 @@ void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   std::vector<Mat> s(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    const Mat sigma = p.total_stress(i);
     s[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) + sigma / (p.rho[i] * p.rho[i]));
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
@@ -51,7 +51,7 @@ void energy_equation_consistent(Particles<Dim>& p) {
   using Mat = typename Particles<Dim>::Mat;
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
-    const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    const Mat sigma = p.total_stress(i);
     const Mat t = 0.5 * (p.sigma_start[i] / p.rho_start[i] + sigma / p.rho[i]);
     p.de[i] += (t.array() * p.L[i].array()).sum();
   }

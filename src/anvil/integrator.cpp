@@ -33,12 +33,11 @@ void kick_drift(Particles<Dim>& p, double dt) {
 
 template <int Dim>
 void advance_state(Particles<Dim>& p, double dt) {
-  using Mat = typename Particles<Dim>::Mat;
   const bool energy = !p.sigma_start.empty();
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.owned; ++i) {
     if (energy) {
-      p.sigma_start[i] = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+      p.sigma_start[i] = p.total_stress(i);
       p.rho_start[i] = p.rho[i];
       p.e_start[i] = p.e[i];
       p.e[i] += dt * p.de[i];

@@ -16,7 +16,7 @@ void momentum(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   std::vector<Mat> s(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mat sigma = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    const Mat sigma = p.total_stress(i);
     s[i] = sigma / (p.rho[i] * p.rho[i]);
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
@@ -54,7 +54,7 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
   std::vector<double> volume(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) {
-    sigma[i] = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    sigma[i] = p.total_stress(i);
     volume[i] = p.m[i] / p.rho[i];
   }
 #pragma omp parallel for schedule(static) if (threaded(p.owned))

@@ -193,10 +193,11 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
     nl.w_self[i] = Kernel::value(0.0, h[i]);
     const auto xi = x[i];
     const double hi = h[i];
+    const double inv_hi = 1.0 / hi;
     // Branch-free compaction: every candidate is written to the next free slot, which only
     // advances for a pair within support (the test of a build without skin), so the kept
     // pairs stay in candidate order. The slot never passes the candidate being read. W and
-    // dW/dr / r take one division by h_ij and one by r.
+    // dW/dr / r take one division by r (and one by h_ij where h_j differs from h_i).
     std::size_t slot = nl.offset[i];
     for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t jj = nl.candidate[k];
@@ -204,7 +205,9 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
       const double radius = support * hij;
       const double r2 = (xi - x[jj]).squaredNorm();
       const double r = std::sqrt(r2);
-      const double inv_h = 1.0 / hij;
+      // Most pairs share h (one per body): 0.5 (h_i + h_i) is h_i exactly, so the division
+      // once per particle gives the same bits as one per candidate.
+      const double inv_h = h[jj] == hi ? inv_hi : 1.0 / hij;
       const double q = r * inv_h;
       double scale = Kernel::norm * inv_h;
       for (int d = 1; d < Dim; ++d) scale *= inv_h;

@@ -89,6 +89,11 @@ struct Particles {
   std::vector<double> viscous_heating;                      // AV dissipation rate per mass
 
   std::size_t size() const { return x.size(); }
+  // The total stress in the body's plane, sigma = S - p I (S's Dim x Dim block; plane strain
+  // keeps S_zz out of the forces).
+  Mat total_stress(std::size_t i) const {
+    return S[i].template topLeftCorner<Dim, Dim>() - this->p[i] * Mat::Identity();
+  }
 
   // Calls f(name, array) for every per-particle array, core and effect fields alike, empty or
   // not, in a fixed order. Whatever must treat all particle data the same way (a reordering
