@@ -20,8 +20,9 @@ namespace {
 // M_0 = M's first column, so only two symmetric tensors are summed per pair:
 //     SW = sum_j V_j W_ij q_a q_b        (a <= b),
 //     SF = sum_j V_j f_ij q_a q_b q_c    (a <= b <= c, except a = b = c = 0).
-// Each is a plain array updated by one multiply-add per entry, so the pair loop keeps its
-// accumulators in registers and vectorises; the full matrices are rebuilt once per particle.
+// Each is a plain array updated by one multiply-add per entry, so the pair loop can keep its
+// accumulators in registers (with SSE2 the compiler packs some of them in pairs); the full
+// matrices are rebuilt once per particle.
 template <int Dim>
 struct MomentLayout {
   static constexpr int n = Dim + 1;

@@ -23,7 +23,8 @@ namespace anvil {
 
 // grad_i Wt_ij = (grad A_i + (grad b_i)^T x_ij + b_i) W_ij + (A_i + b_i . x_ij) grad W_ij,
 // with grad W_ij = f x_ij. Written per component: Eigen's db^T x here stored two scalars and
-// reloaded them as one vector, a store-forwarding stall that made the pair loops 3x slower.
+// reloaded them as one vector, a store-forwarding stall that made the 2-D velocity-gradient
+// loop 2.7x slower.
 template <int Dim>
 inline Eigen::Matrix<double, Dim, 1> corrected_gradient(
     double A, const Eigen::Matrix<double, Dim, 1>& b, const Eigen::Matrix<double, Dim, 1>& dA,

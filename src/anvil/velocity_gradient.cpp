@@ -21,7 +21,8 @@ void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
   for (std::size_t i = 0; i < p.owned; ++i) {
     const auto kernel_i = kernel.row(i);
     // Plain arrays, entry by entry: Eigen's outer-product update here spilled half-vectors to
-    // the stack and reloaded them whole (a store-forwarding stall, 3x slower in 3-D).
+    // the stack and reloaded them whole (a store-forwarding stall; this loop was 1.4x slower
+    // in 3-D with it).
     double L[Dim][Dim] = {};
     double drho = 0.0;
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
