@@ -430,6 +430,11 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
         if (!(count >= 0.0) || count != std::floor(count))
           throw ply_error(source, fmt::format("{} {} has a list length of {}", e.name, entry, count));
         const std::size_t item = ply_type_size(p.type);
+        // Compared as doubles first: a list length of float type can exceed any size_t.
+        if (count * static_cast<double>(item) > static_cast<double>(text.size() - at))
+          throw ply_error(source, fmt::format("the file ends inside {} {} of the {} its header "
+                                              "declares (a list of {} entries)",
+                                              e.name, entry, e.count, count));
         need(static_cast<std::size_t>(count) * item);
         if (is_index_list(e, p))
           check_list(e, entry, count, [&](std::size_t i) { return binary_value(text.data() + at + i * item, p.type, big_endian); });
