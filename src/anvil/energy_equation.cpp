@@ -18,27 +18,10 @@ namespace anvil {
 // advance_state with rho^n) and sigma^{n+1}, and v is v^{n+1/2}: the forces a^n and
 // a^{n+1} that the two half kicks apply do, pair by pair, the work this heating takes (up to
 // the move of the kernel gradient over the step, O(dt^2)), so the energy balance does not drift.
+// The pair loop is pair_forces.cpp's, shared with the force and the viscosity.
 template <int Dim>
 void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
-  using Mat = typename Particles<Dim>::Mat;
-  using Vec = typename Particles<Dim>::Vec;
-  // The step's mean sigma_i / rho_i^2, once per particle, not once per pair (as momentum.cpp).
-  std::vector<Mat> s(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mat sigma = p.total_stress(i);
-    s[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) + sigma / (p.rho[i] * p.rho[i]));
-  }
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    double sum = 0.0;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      const Vec vij = p.v[i] - p.v[j];
-      sum += p.m[j] * nl.f[k] * vij.dot((s[i] + s[j]) * (p.x[i] - p.x[j]));
-    }
-    p.de[i] -= 0.5 * sum;
-  }
+  plain_pair_terms(p, nl, PlainPairTerms{.energy_equation = true});
 }
 
 // With the consistent momentum (momentum.cpp) the force is the adjoint of the corrected

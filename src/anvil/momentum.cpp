@@ -8,27 +8,10 @@ namespace anvil {
 // (penalty_contact.cpp): the internal force keeps the plain kernel so the free surface
 // stays traction-free (section 2.2.3). The pair term is symmetric in i and j and
 // grad_i W_ij = -grad_j W_ji exactly, so linear momentum is conserved to round-off.
+// The pair loop is pair_forces.cpp's, shared with the viscosity and the energy equation.
 template <int Dim>
 void momentum(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
-  using Mat = typename Particles<Dim>::Mat;
-  using Vec = typename Particles<Dim>::Vec;
-  // sigma_i / rho_i^2 once per particle, not once per pair.
-  std::vector<Mat> s(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mat sigma = p.total_stress(i);
-    s[i] = sigma / (p.rho[i] * p.rho[i]);
-  }
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    const Mat& si = s[i];
-    Vec acc = Vec::Zero();
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      acc += p.m[j] * (si + s[j]) * (nl.f[k] * (p.x[i] - p.x[j]));
-    }
-    p.a[i] += acc;
-  }
+  plain_pair_terms(p, nl, PlainPairTerms{.momentum = true});
 }
 
 // The internal force as the exact adjoint of the corrected velocity gradient of eq (20),

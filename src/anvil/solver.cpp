@@ -368,24 +368,30 @@ class SphSolver final : public Solver {
     if (heating) add("heating", false, [this] { heat_from_plastic_work(p_, cfg_.materials, dt_); });
     add("equation_of_state", true, [this] { update_pressure(p_, cfg_.materials); });
     const bool consistent = fx.correction && cfg_.effects.correction->consistent_momentum;
-    if (consistent)
+    if (consistent) {
       add("momentum", true, [this] { momentum_consistent(p_, nl_, rk_); });
-    else
-      add("momentum", true, [this] { momentum(p_, nl_); });
-    if (fx.viscosity)
-      add("artificial_viscosity", true, [this] {
-        artificial_viscosity(p_, nl_, *cfg_.effects.viscosity, cfg_.effects.energy.has_value());
-      });
+      if (fx.viscosity)
+        add("artificial_viscosity", true, [this] {
+          artificial_viscosity(p_, nl_, *cfg_.effects.viscosity, cfg_.effects.energy.has_value());
+        });
+    } else {
+      // The plain kernel's force, the viscosity and the energy equation's pair work in one
+      // pass over the pairs (pair_forces.cpp); the stage is named after every part it runs.
+      const PlainPairTerms terms{.momentum = true,
+                                 .viscosity = fx.viscosity ? &*cfg_.effects.viscosity : nullptr,
+                                 .viscous_heating_to_energy = fx.energy.has_value(),
+                                 .energy_equation = fx.energy.has_value()};
+      const std::string name = std::string("momentum") +
+                               (fx.viscosity ? "+artificial_viscosity" : "") +
+                               (fx.energy ? "+energy_equation" : "");
+      add(name, true, [this, terms] { plain_pair_terms(p_, nl_, terms); });
+    }
     if (fx.artificial_stress)
       add("artificial_stress", true, [this] {
         artificial_stress(p_, nl_, *cfg_.effects.artificial_stress, cfg_.effects.kernel);
       });
-    if (fx.energy) {
-      if (consistent)
-        add("energy_equation", true, [this] { energy_equation_consistent(p_); });
-      else
-        add("energy_equation", true, [this] { energy_equation(p_, nl_); });
-    }
+    if (fx.energy && consistent)
+      add("energy_equation", true, [this] { energy_equation_consistent(p_); });
     if (contact)
       add("penalty_contact", true, [this] {
         // Evaluated at the end of the step, t^{n+1} (time_ advances after the stages; the
@@ -557,6 +563,19 @@ class SphSolver final : public Solver {
 };
 
 }  // namespace
+
+int Solver::stage_of(std::string_view part) const {
+  const std::vector<std::string> names = stages();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    std::string_view rest = names[k];
+    while (!rest.empty()) {
+      const std::size_t plus = rest.find('+');
+      if (rest.substr(0, plus) == part) return static_cast<int>(k);
+      rest = plus == std::string_view::npos ? std::string_view{} : rest.substr(plus + 1);
+    }
+  }
+  return -1;
+}
 
 std::unique_ptr<Solver> Solver::create(const SimulationConfig& config) {
   check(config);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -56,8 +57,14 @@ class Solver {
   virtual double dt() const = 0;  // the step the next step() will take
   virtual std::int64_t steps() const = 0;
   virtual std::size_t particle_count() const = 0;
-  // The stages the step runs, in order (e.g. "neighbours", "kernel_correction", ...).
+  // The stages the step runs, in order (e.g. "neighbours", "kernel_correction", ...). A stage
+  // that runs several parts in one pass over the pairs is named by them joined with '+'
+  // ("momentum+artificial_viscosity+energy_equation"); runs() looks through that.
   virtual std::vector<std::string> stages() const = 0;
+  // The position in stages() of the stage that runs `part` (a stage's name or one of its
+  // '+'-joined parts), or -1 if none does.
+  int stage_of(std::string_view part) const;
+  bool runs(std::string_view part) const { return stage_of(part) >= 0; }
   // CPU time of all threads spent in each stage (in the order of stages()) since timing was
   // turned on, for benchmarks and profiles. Off by default: a step then pays one test of a flag.
   virtual void time_stages(bool on) = 0;

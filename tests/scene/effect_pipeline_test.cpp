@@ -43,10 +43,7 @@ bool has_field(const Solver& s, const std::string& name) {
   const auto f = s.fields();
   return std::any_of(f.begin(), f.end(), [&](const FieldView& v) { return v.name == name; });
 }
-bool has_stage(const Solver& s, const std::string& name) {
-  const auto st = s.stages();
-  return std::find(st.begin(), st.end(), name) != st.end();
-}
+bool has_stage(const Solver& s, const std::string& name) { return s.runs(name); }
 
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

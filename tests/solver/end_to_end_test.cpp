@@ -56,14 +56,14 @@ TEST(SolverStages, ElasticOnlyHasNoPlasticity) {
   const auto names = field_names(*s);
   for (const char* st : {"plasticity", "heating", "kernel_correction", "xsph",
                          "artificial_stress"})
-    EXPECT_FALSE(has(stages, st)) << st;
+    EXPECT_FALSE(s->runs(st)) << st;
   for (const char* f : {"plastic_strain", "plastic_strain_rate", "temperature", "correction_fallback"})
     EXPECT_FALSE(has(names, f)) << f;
   for (const char* st : {"kick_drift", "neighbours", "boundary_detection", "equation_of_state",
                          "velocity_gradient_continuity", "stress_rate", "advance_state", "momentum",
                          "artificial_viscosity", "energy_equation", "penalty_contact", "kick",
                          "energy_balance", "time_step"})
-    EXPECT_TRUE(has(stages, st)) << st;
+    EXPECT_TRUE(s->runs(st)) << st;
   for (const char* f : {"position", "velocity", "displacement", "body", "density", "pressure",
                         "von_mises", "stress", "boundary", "contact_force", "penetration"})
     EXPECT_TRUE(has(names, f)) << f;
@@ -79,7 +79,11 @@ TEST(SolverStages, EffectsAddTheirStagesInOrder) {
   c.effects.contact->friction = Friction{0.2};
   const auto s = Solver::create(c);
   const auto stages = s->stages();
-  auto pos = [&](const std::string& n) { return std::find(stages.begin(), stages.end(), n) - stages.begin(); };
+  auto pos = [&](const std::string& n) {
+    const int k = s->stage_of(n);
+    EXPECT_GE(k, 0) << n << " is not run";
+    return k;
+  };
   EXPECT_LT(pos("kick_drift"), pos("neighbours"));
   EXPECT_LT(pos("neighbours"), pos("kernel_correction"));
   EXPECT_LT(pos("kernel_correction"), pos("velocity_gradient_continuity"));

@@ -102,6 +102,46 @@ void consistent_force_balances_stress_power() {
   EXPECT_GT(std::abs(plain.work + b.heating), 0.05 * b.scale);
 }
 
+// The solver runs the plain force, the viscosity (with its compression switch) and the energy
+// equation's pair work in one pass over the pairs (pair_forces.cpp): it must give the same
+// bits as the three passes one after the other, which the rest of this file tests.
+template <int Dim>
+void fused_pass_equals_separate_passes() {
+  auto p = random_state<Dim>(7);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  p.c.assign(p.size(), 0.0);
+  p.viscous_heating.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.c[i] = 5000.0 * (1 + 0.1 * u(rng));
+    Mat3 g;
+    for (int k = 0; k < 9; ++k) g(k / 3, k % 3) = 1e5 * u(rng);
+    p.strain_rate[i] = 0.5 * (g + g.transpose());
+    p.spin[i] = 0.5 * (g - g.transpose());
+  }
+  NeighbourList<Dim> nl;
+  nl.build(p.x, p.h, p.owned, 2.0);
+  nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
+  ArtificialViscosity av;
+  av.compression_switch = true;
+  auto separate = p;
+  momentum(separate, nl);
+  artificial_viscosity(separate, nl, av, true);
+  energy_equation(separate, nl);
+  plain_pair_terms(p, nl, PlainPairTerms{.momentum = true, .viscosity = &av,
+                                         .viscous_heating_to_energy = true, .energy_equation = true});
+  std::size_t heated = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    for (int d = 0; d < Dim; ++d) ASSERT_EQ(p.a[i][d], separate.a[i][d]) << i;
+    ASSERT_EQ(p.de[i], separate.de[i]) << i;
+    ASSERT_EQ(p.viscous_heating[i], separate.viscous_heating[i]) << i;
+    heated += p.viscous_heating[i] > 0.0;
+  }
+  EXPECT_GT(heated, p.owned / 2);  // the viscosity did act: random velocities approach
+}
+
+TEST(EnergyEquation, FusedPassEqualsSeparatePasses2D) { fused_pass_equals_separate_passes<2>(); }
+TEST(EnergyEquation, FusedPassEqualsSeparatePasses3D) { fused_pass_equals_separate_passes<3>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork2D) { heating_balances_force_work<2>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork3D) { heating_balances_force_work<3>(); }
 TEST(EnergyEquation, ConsistentForceBalancesCorrectedStressPower2D) {
