@@ -32,15 +32,17 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
   // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
   // sigma/rho^2 for the energy equation (energy_equation.cpp), the compression share.
   std::vector<Mat> s, s_mean;
-  if constexpr (Momentum) s.resize(p.size());
-  if constexpr (Energy) s_mean.resize(p.size());
+  if constexpr (Momentum || Energy) {
+    if constexpr (Momentum) s.resize(p.size());
+    if constexpr (Energy) s_mean.resize(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Mat sigma = p.total_stress(i);
-    if constexpr (Momentum) s[i] = sigma / (p.rho[i] * p.rho[i]);
-    if constexpr (Energy)
-      s_mean[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) +
-                         sigma / (p.rho[i] * p.rho[i]));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Mat sigma = p.total_stress(i);
+      if constexpr (Momentum) s[i] = sigma / (p.rho[i] * p.rho[i]);
+      if constexpr (Energy)
+        s_mean[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) +
+                           sigma / (p.rho[i] * p.rho[i]));
+    }
   }
   const ArtificialViscosity* av = terms.viscosity;
   const bool switched = Viscosity && av->compression_switch;
