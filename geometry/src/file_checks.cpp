@@ -302,6 +302,11 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
     } else if (words[0] == "element") {
       const auto count = words.size() == 3 ? parse_count(words[2]) : std::nullopt;
       if (!count) throw bad_line("is not 'element NAME COUNT'");
+      // assimp 5.2 reads the leading digits of a name such as '666666666face' as a count and
+      // allocates that many elements (16 GB; found by mesh_ply_fuzzer).
+      const char first = words[1].front();
+      if (!std::isalpha(static_cast<unsigned char>(first)) && first != '_')
+        throw bad_line("names an element that does not begin with a letter (vertex, face, ...)");
       elements.push_back({std::string(words[1]), *count, {}});
     } else if (words[0] == "property") {
       if (elements.empty()) throw bad_line("comes before any element");
