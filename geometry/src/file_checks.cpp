@@ -353,7 +353,9 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
   if (at < text.size() && text[at] == '\r') ++at;
   if (at < text.size() && text[at] == '\n') ++at;
   const auto check_list = [&](const PlyElement& e, std::uint64_t entry, double count, auto&& index_at) {
-    if (!(count >= 0.0) || count != std::floor(count))
+    // Bounded before the loop converts it to size_t (an ASCII face of 6.7e34 vertices was
+    // undefined behaviour there, found by mesh_ply_fuzzer); no polygon has a million corners.
+    if (!(count >= 0.0) || count > 1e6 || count != std::floor(count))
       throw ply_error(source, fmt::format("{} {} has a list length of {}", e.name, entry, count));
     if (count < 2.0)
       throw ply_error(source, fmt::format("{} {} has {} vertices (a point, not a surface)", e.name, entry, count));
