@@ -178,6 +178,24 @@ std::size_t NeighbourList<Dim>::pair_count() const {
 }
 
 namespace {
+template <class T>
+std::size_t held(const std::vector<T>& a) {
+  return a.capacity() * sizeof(T);
+}
+}  // namespace
+
+template <int Dim>
+std::size_t NeighbourList<Dim>::slot_bytes() const {
+  return held(candidate) + held(j) + held(w) + held(f);
+}
+
+template <int Dim>
+std::size_t NeighbourList<Dim>::other_bytes() const {
+  return held(offset) + held(count) + held(w_self) + held(cell_start_) + held(sorted_) +
+         held(cell_of_) + held(sorted_x_) + held(sorted_h_);
+}
+
+namespace {
 
 template <int Dim, class Kernel>
 void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<Dim>::Vec> x,

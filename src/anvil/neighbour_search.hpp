@@ -52,6 +52,10 @@ struct NeighbourList {
   std::size_t end(std::size_t i) const { return offset[i] + count[i]; }
   std::size_t pairs() const { return j.size(); }  // slots, used or not
   std::size_t pair_count() const;                 // pairs within support
+  // Bytes held, for the memory figures: the per-slot arrays (candidate, j, w, f) and the
+  // rest (per-particle offsets and counts, the cell list's scratch).
+  std::size_t slot_bytes() const;
+  std::size_t other_bytes() const;
 
   // Rebuilds the candidates of the first `owned` particles against all of `x`. `support` is
   // in units of h (2 for both kernels), `skin` a length.

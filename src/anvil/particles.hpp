@@ -15,6 +15,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace anvil {
@@ -113,6 +114,16 @@ struct Particles {
     f("travel_at_contact_query", travel_at_contact_query), f("contact_allowance", contact_allowance);
     f("friction_traction", friction_traction), f("xsph_velocity", xsph_velocity);
     f("artificial_stress", artificial_stress), f("viscous_heating", viscous_heating);
+  }
+
+  // Bytes held by the per-particle arrays (their capacity), for the memory figures.
+  std::size_t array_bytes() const {
+    std::size_t total = 0;
+    // for_each_array hands out mutable references; this only reads their capacity.
+    const_cast<Particles*>(this)->for_each_array([&](const char*, const auto& a) {
+      total += a.capacity() * sizeof(typename std::decay_t<decltype(a)>::value_type);
+    });
+    return total;
   }
 
   // A named output field. `fill` writes `components` doubles per owned particle.

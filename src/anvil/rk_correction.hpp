@@ -53,6 +53,11 @@ struct CorrectionCoefficients {
   std::vector<char> fallback;
   std::size_t fallbacks = 0;  // in the last evaluation
 
+  std::size_t bytes() const {  // held, for the memory figures
+    return A.capacity() * sizeof(double) + b.capacity() * sizeof(Vec) + dA.capacity() * sizeof(Vec) +
+           db.capacity() * sizeof(Mat) + fallback.capacity();
+  }
+
   // The corrected gradient of a pair of i's list, evaluated where it is used (about 15 flops
   // from data the pair loop reads anyway) rather than stored per pair: storing it cost a
   // pass over all pairs and 16-24 B per pair slot.

@@ -137,6 +137,15 @@ class SphSolver final : public Solver {
     }
     return views;
   }
+  std::vector<std::pair<std::string, std::size_t>> memory_use() const override {
+    std::size_t scratch = stored_order_.capacity() * sizeof(double);
+    for (const auto& a : scratch_) scratch += a.capacity() * sizeof(double);
+    return {{"particle arrays", p_.array_bytes()},
+            {"neighbour pair slots", nl_.slot_bytes()},
+            {"neighbour list, other", nl_.other_bytes()},
+            {"kernel correction", rk_.bytes()},
+            {"output scratch", scratch}};
+  }
   EnergyBalance energy() const override { return energy_; }
   std::vector<TargetReaction> reactions() const override { return reactions_; }
   double max_penetration() const override { return max_penetration_; }

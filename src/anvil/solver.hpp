@@ -78,6 +78,14 @@ class Solver {
   // "penetration", ...).
   virtual std::vector<FieldView> fields() const = 0;
 
+  // Bytes the solver holds between steps, by part, for the memory figures (benchmarks,
+  // `anvil estimate`): "particle arrays" (every per-particle array, core and effects),
+  // "neighbour pair slots" (candidate, neighbour, W and dW/dr/r per slot), "neighbour list,
+  // other" (offsets, counts, the cell list), "kernel correction" (coefficients, when it
+  // runs), "output scratch" (fields put in scene order for a frame). Arrays a pass allocates
+  // and frees within the step are not counted: they are the rest of the process's peak.
+  virtual std::vector<std::pair<std::string, std::size_t>> memory_use() const = 0;
+
   virtual EnergyBalance energy() const = 0;
   virtual std::vector<TargetReaction> reactions() const = 0;
   virtual double max_penetration() const = 0;  // m, over all particles, this step

@@ -91,9 +91,19 @@ int memory(int dim, double n) {
   solver->step();
   const double peak = peak_rss_bytes();
   const auto particles = static_cast<double>(solver->particle_count());
+  // What the solver holds between steps, by part; the rest of the peak is what the passes
+  // allocate within a step, the target's tree and the allocator's slack.
+  std::string parts;
+  double counted = 0;
+  for (const auto& [part, bytes] : solver->memory_use()) {
+    parts += fmt::format("\"{}\": {:.0f}, ", part, static_cast<double>(bytes) / particles);
+    counted += static_cast<double>(bytes);
+  }
   fmt::print("{{\"dimension\": {}, \"particles\": {}, \"bytes_per_particle\": {:.0f}, "
-             "\"process_peak_bytes\": {:.0f}}}\n",
-             dim, particles, (peak - before) / particles, peak);
+             "\"process_peak_bytes\": {:.0f}, "
+             "\"held_between_steps\": {{{}\"rest of the peak\": {:.0f}}}}}\n",
+             dim, particles, (peak - before) / particles, peak,
+             parts, (peak - before - counted) / particles);
   return 0;
 }
 

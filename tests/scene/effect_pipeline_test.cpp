@@ -93,5 +93,32 @@ TEST(EffectPipeline, PlasticSceneHasItsFields) {
   EXPECT_TRUE(has_field(*solver, "boundary"));
 }
 
+std::size_t bytes_of(const Solver& s, const std::string& part) {
+  for (const auto& [name, bytes] : s.memory_use())
+    if (name == part) return bytes;
+  ADD_FAILURE() << "memory_use() has no part '" << part << "'";
+  return 0;
+}
+
+// ... nor memory: the kernel correction holds nothing when it is off, and the plastic scene's
+// particle arrays hold at least the effect fields it adds (plastic strain and its rate, the
+// colour ratio and the boundary flag: 8 + 8 + 8 + 1 bytes a particle) more than the elastic one.
+TEST(EffectPipeline, AnEffectThatIsOffHoldsNoMemory) {
+  const auto elastic = Solver::create(load(block_scene("{type: elastic}", "{contact: true}"), "elastic_mem").config);
+  const auto plastic = Solver::create(
+      load(block_scene("{type: perfectly_plastic, yield_stress: 600.0e6}",
+                       "{viscosity: true, correction: true, boundary: true, contact: true}"),
+           "plastic_mem")
+          .config);
+  elastic->step();
+  plastic->step();
+  ASSERT_EQ(elastic->particle_count(), plastic->particle_count());
+  const std::size_t n = elastic->particle_count();
+  EXPECT_EQ(bytes_of(*elastic, "kernel correction"), 0u);
+  EXPECT_GT(bytes_of(*plastic, "kernel correction"), 0u);
+  EXPECT_GE(bytes_of(*plastic, "particle arrays"), bytes_of(*elastic, "particle arrays") + 25 * n);
+  EXPECT_GT(bytes_of(*elastic, "neighbour pair slots"), 0u);
+}
+
 }  // namespace
 }  // namespace anvil
