@@ -78,8 +78,8 @@ class Solver {
   // "penetration", ...).
   virtual std::vector<FieldView> fields() const = 0;
 
-  // Bytes the solver holds between steps, by part, for the memory figures (benchmarks,
-  // `anvil estimate`): "particle arrays" (every per-particle array, core and effects),
+  // Bytes the solver holds between steps, by part, for the memory figures of the benchmarks:
+  // "particle arrays" (every per-particle array, core and effects),
   // "neighbour pair slots" (candidate, neighbour, W and dW/dr/r per slot), "neighbour list,
   // other" (offsets, counts, the cell list), "kernel correction" (coefficients, when it
   // runs), "output scratch" (fields put in scene order for a frame). Arrays a pass allocates
