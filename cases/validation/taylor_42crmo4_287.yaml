@@ -9,6 +9,12 @@
 # Checked by tools/validate (final length 3 %, footprint 6 %, peak plastic strain 15 %: a
 # peak is one particle's value, the least converged of the three), measured as for the
 # copper bars (taylor_copper_190.yaml), at the spacing of this file, D0/16 = 0.4 mm.
+# The scheme: the kernel correction with the consistent internal force (correction:
+# {momentum: consistent}, the force the exact adjoint of the corrected velocity gradient of
+# eqs (19)-(20)), Monaghan's artificial viscosity with the compression switch (viscosity:
+# {switch: compression}), boundary detection, penalty contact (eq (24)). Not the paper's
+# plain-kernel force: with it the stress update dissipates 1.4 times the work the forces do
+# and the steel bar's foot lip goes unstable; cases/validation/README.md, "Session 15".
 name: taylor_42crmo4_287
 dimension: 3
 units: mm
@@ -48,7 +54,7 @@ targets:
 effects:
   energy: true
   heating: true
-  viscosity: true
-  correction: true
+  viscosity: {switch: compression}
+  correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: true

@@ -15,8 +15,13 @@
 # (the particles within half a spacing of the lowest layer: twice their largest distance
 # from the axis, plus one spacing) within 6 %, at the spacing of this file, D0/16 =
 # 0.47625 mm (~1.1e4 particles). The bar has stopped by 90 us (checked: its remaining
-# kinetic energy is reported). The paper's scheme: artificial viscosity, kernel correction,
-# boundary detection, penalty contact (eq (24)).
+# kinetic energy is reported).
+# The scheme: the kernel correction with the consistent internal force (correction:
+# {momentum: consistent}, the force the exact adjoint of the corrected velocity gradient of
+# eqs (19)-(20)), Monaghan's artificial viscosity with the compression switch (viscosity:
+# {switch: compression}), boundary detection, penalty contact (eq (24)). Not the paper's
+# plain-kernel force: with it the stress update dissipates 1.4 times the work the forces do
+# and the steel bar's foot lip goes unstable; cases/validation/README.md, "Session 15".
 name: taylor_copper_146
 dimension: 3
 units: mm
@@ -55,7 +60,7 @@ targets:
 effects:
   energy: true
   heating: true
-  viscosity: true
-  correction: true
+  viscosity: {switch: compression}
+  correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: true

@@ -7,13 +7,16 @@
 #     -0.9 %, -1.5 %), so the full 3 %, 3 %, 3 %;
 #   hertz_cylinder: the contact semi-width is 1.5 spacings, the penalty compliance is a
 #     larger share of the approach: duration +6.2 % (10 %), restitution 0.929 (>= 0.90).
-# The Taylor bars run four times as coarse (D0/4: 4 particles across, ~160 particles, about a
-# second): the kernel's support spans the bar's radius and the footprint is read off a
-# lattice of 1.9 mm, so at that spacing (measured) the final length is off by -4 .. +10 % and
-# the footprint by +8 .. +22 % (steel peak plastic strain -11 %); the bounds, length 15 %,
-# footprint 30 %, peak strain 40 %, leave room for honest changes and still fail a bar that
-# does not yield (length +57 %), goes through the anvil or does not spread (footprint about
-# D0: -44 %), or a strength off by a factor of two (length about +20 %).
+# The copper Taylor bars run four times as coarse (D0/4: 4 particles across, ~160 particles,
+# about a second), the steel bar twice (D0/8, ~2000 particles, about 20 s on one thread: its
+# peak plastic strain is at the foot's rim, which D0/4 does not resolve: 0.68). With the
+# scenes' scheme (consistent force, compression switch), measured: copper lengths +8.0 ..
+# +12.5 %, footprints -11.8 .. +2.8 %; steel length +1.0 %, footprint -9.2 %, peak plastic
+# strain 1.12 (-39 %; one particle's value, rising 0.44-0.50 a halving: 0.68, 1.12, 1.62 at
+# D0/4, D0/8, D0/16). The bounds, length 15 %, footprint 30 %, peak strain 50 %, leave room
+# for honest changes and still fail a bar that does not yield (length +57 %, peak 0), goes
+# through the anvil or does not spread (footprint about D0: -44 %), or a strength off by a
+# factor of two (length about +20 %).
 # The full-resolution table is cases/validation/results.md, written by tools/validate.
 find_program(ANVIL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT ANVIL_DEBIAN_PYTHON)
