@@ -206,6 +206,23 @@ GeometryError ply_error(const std::string& source, const std::string& what) {
                                    source, what));
 }
 
+// The first control character in [from, to) other than a tab or a line end (CR, LF), or
+// npos. A PLY header is text, and so is an ASCII body: assimp 5.2 reads a vertical tab at the
+// start of a vertex line as something else and leaks the mesh it then abandons (found by
+// mesh_ply_fuzzer). Bytes from 0x80 on pass: a comment may be UTF-8.
+std::size_t first_control_byte(const std::string& text, std::size_t from, std::size_t to) {
+  for (std::size_t i = from; i < to; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 32 && c != '\t' && c != '\n' && c != '\r') || c == 127) return i;
+  }
+  return std::string::npos;
+}
+
+// Line number (1-based) of byte `at`.
+std::size_t line_of(const std::string& text, std::size_t at) {
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
 // Byte size of a PLY scalar type, or 0 when it is not one.
 std::size_t ply_type_size(std::string_view type) {
   static constexpr std::array<std::pair<std::string_view, std::size_t>, 16> types{{
@@ -278,6 +295,10 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
     throw GeometryError(fmt::format("{}: cannot read the file as .ply: its header has no end_header line; "
                                     "the file is truncated or not PLY, export it again",
                                     source));
+  if (const std::size_t bad = first_control_byte(text, 0, header_end); bad != std::string::npos)
+    throw ply_error(source, fmt::format("header line {} holds byte 0x{:02X} at offset {}, a control character "
+                                        "(a PLY header is text: words separated by spaces or tabs, one a line)",
+                                        line_of(text, bad), static_cast<unsigned char>(text[bad]), bad));
   std::string format;
   std::vector<PlyElement> elements;
   std::size_t line_number = 1;
@@ -368,6 +389,10 @@ void check_ply_file(const std::filesystem::path& path, const std::string& source
   };
 
   if (format == "ascii") {
+    if (const std::size_t bad = first_control_byte(text, at, text.size()); bad != std::string::npos)
+      throw ply_error(source, fmt::format("line {} holds byte 0x{:02X} at offset {}, a control character "
+                                          "(an ASCII PLY body holds numbers separated by spaces or tabs, one entry a line)",
+                                          line_of(text, bad), static_cast<unsigned char>(text[bad]), bad));
     const auto next_line = [&]() -> std::optional<std::vector<std::string_view>> {
       while (at < text.size()) {
         const std::size_t end = std::min(text.find('\n', at), text.size());
