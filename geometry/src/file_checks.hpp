@@ -1,5 +1,5 @@
 #pragma once
-// Structural checks of OFF, PLY and STL files, run before assimp 5.2 reads them: its
+// Structural checks of OFF, PLY, OBJ and STL files, run before assimp 5.2 reads them: its
 // readers trust counts, indices and lengths in the file, and on a damaged one they crash,
 // hang, abort or leak (found by tests/fuzz). Each check throws GeometryError naming the
 // file and what is wrong with it; a file that passes is one these readers handle safely.
@@ -17,6 +17,11 @@ void check_off_file(const std::filesystem::path& path, const std::string& source
 // PLY (ASCII or binary): a header of known lines ending in end_header, then exactly the
 // data it declares; face lists of at least two vertices, every index below the vertex count.
 void check_ply_file(const std::filesystem::path& path, const std::string& source);
+
+// OBJ: text whose statements are ones assimp reads as they are meant (v, vt, vn, f, l, p, g,
+// o, s, usemtl, mtllib, mg; others beginning with one of those letters refused), vertices
+// of three numbers, every index (v, vt, vn) naming one defined before it.
+void check_obj_file(const std::filesystem::path& path, const std::string& source);
 
 // STL: a binary file of exactly 84 + 50 N bytes, or ASCII text ('solid', no NUL byte)
 // whose facets have three vertices each.
