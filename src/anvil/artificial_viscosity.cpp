@@ -22,7 +22,8 @@ namespace anvil {
 template <int Dim>
 void artificial_viscosity(Particles<Dim>& p, const NeighbourList<Dim>& nl,
                           const ArtificialViscosity& params, bool energy_equation) {
-  pair_terms(p, nl, PairTerms{.viscosity = &params, .viscous_heating_to_energy = energy_equation});
+  plain_pair_terms(p, nl,
+                   PlainPairTerms{.viscosity = &params, .viscous_heating_to_energy = energy_equation});
 }
 
 template void artificial_viscosity<2>(Particles<2>&, const NeighbourList<2>&,

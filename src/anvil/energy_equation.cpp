@@ -21,7 +21,7 @@ namespace anvil {
 // The pair loop is pair_forces.cpp's, shared with the force and the viscosity.
 template <int Dim>
 void energy_equation(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
-  pair_terms(p, nl, PairTerms{.energy_equation = true});
+  plain_pair_terms(p, nl, PlainPairTerms{.energy_equation = true});
 }
 
 // With the consistent momentum (momentum.cpp) the force is the adjoint of the corrected

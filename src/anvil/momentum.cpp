@@ -11,7 +11,7 @@ namespace anvil {
 // The pair loop is pair_forces.cpp's, shared with the viscosity and the energy equation.
 template <int Dim>
 void momentum(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
-  pair_terms(p, nl, PairTerms{.force = PairTerms::Force::plain});
+  plain_pair_terms(p, nl, PlainPairTerms{.momentum = true});
 }
 
 // The internal force as the exact adjoint of the corrected velocity gradient of eq (20),
@@ -30,7 +30,30 @@ void momentum(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
 template <int Dim>
 void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
                          const CorrectionCoefficients<Dim>& rk) {
-  pair_terms(p, nl, PairTerms{.force = PairTerms::Force::consistent}, &rk);
+  using Mat = typename Particles<Dim>::Mat;
+  using Vec = typename Particles<Dim>::Vec;
+  // sigma_i and V_j once per particle.
+  std::vector<Mat> sigma(p.size());
+  std::vector<double> volume(p.size());
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    sigma[i] = p.total_stress(i);
+    volume[i] = p.m[i] / p.rho[i];
+  }
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    const auto kernel_i = CorrectedKernel<Dim>{nl, rk}.row(i);
+    Vec acc = Vec::Zero();
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+      const std::size_t j = nl.j[k];  // j < owned: the coefficients exist for owned particles only
+      const Vec xij = p.x[i] - p.x[j];
+      // grad_j Wt_ji from j's coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji.
+      const Vec gij = kernel_i.gradient(k, xij);
+      const Vec gji = rk.gradient(j, nl.w[k], nl.f[k], (-xij).eval());
+      acc += volume[j] * (sigma[i] * gij - sigma[j] * gji);
+    }
+    p.a[i] += acc / p.rho[i];  // V_i / m_i
+  }
 }
 
 template void momentum_consistent<2>(Particles<2>&, const NeighbourList<2>&,

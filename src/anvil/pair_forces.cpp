@@ -1,7 +1,6 @@
 #include "anvil/passes.hpp"
 
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 namespace anvil {
@@ -23,32 +22,23 @@ std::vector<double> compression_share(const Particles<Dim>& p) {
 }
 
 // One pass over the pairs for the parts that are on. Each part keeps its own accumulator,
-// and they are added to a and de in the order the separate passes used (the force, then the
+// and they are added to a and de in the order the separate passes used (momentum, then the
 // viscosity's force and heating, then the energy equation's work), with the arithmetic of
 // each written as it was, so a fused pass gives the same bits as the parts run one by one.
-using Force = PairTerms::Force;
-template <int Dim, Force F, bool Viscosity, bool Energy>
-void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms& terms,
-               const CorrectionCoefficients<Dim>* rk) {
+template <int Dim, bool Momentum, bool Viscosity, bool Energy>
+void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms& terms) {
   using Mat = typename Particles<Dim>::Mat;
   using Vec = typename Particles<Dim>::Vec;
-  // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the plain force, sigma and V for
-  // the consistent one, the step's mean of sigma/rho^2 for the energy equation
-  // (energy_equation.cpp), the compression share.
+  // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
+  // sigma/rho^2 for the energy equation (energy_equation.cpp), the compression share.
   std::vector<Mat> s, s_mean;
-  std::vector<double> volume;
-  if constexpr (F != Force::none || Energy) {
-    if constexpr (F != Force::none) s.resize(p.size());
-    if constexpr (F == Force::consistent) volume.resize(p.size());
+  if constexpr (Momentum || Energy) {
+    if constexpr (Momentum) s.resize(p.size());
     if constexpr (Energy) s_mean.resize(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Mat sigma = p.total_stress(i);
-      if constexpr (F == Force::plain) s[i] = sigma / (p.rho[i] * p.rho[i]);
-      if constexpr (F == Force::consistent) {
-        s[i] = sigma;
-        volume[i] = p.m[i] / p.rho[i];
-      }
+      if constexpr (Momentum) s[i] = sigma / (p.rho[i] * p.rho[i]);
       if constexpr (Energy)
         s_mean[i] = 0.5 * (p.sigma_start[i] / (p.rho_start[i] * p.rho_start[i]) +
                            sigma / (p.rho[i] * p.rho[i]));
@@ -63,21 +53,9 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms&
   for (std::size_t i = 0; i < p.owned; ++i) {
     Vec acc = Vec::Zero(), acc_viscous = Vec::Zero();
     double heat = 0.0, work = 0.0;
-    [[maybe_unused]] const auto kernel_i = [&] {
-      if constexpr (F == Force::consistent) return CorrectedKernel<Dim>{nl, *rk}.row(i);
-      else return 0;
-    }();
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
       const std::size_t j = nl.j[k];
-      if constexpr (F == Force::plain) acc += p.m[j] * (s[i] + s[j]) * (nl.f[k] * (p.x[i] - p.x[j]));
-      if constexpr (F == Force::consistent) {
-        // j < owned: the coefficients exist for owned particles only. grad_j Wt_ji from j's
-        // coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji (momentum.cpp).
-        const Vec xij = p.x[i] - p.x[j];
-        const Vec gij = kernel_i.gradient(k, xij);
-        const Vec gji = rk->gradient(j, nl.w[k], nl.f[k], (-xij).eval());
-        acc += volume[j] * (s[i] * gij - s[j] * gji);
-      }
+      if constexpr (Momentum) acc += p.m[j] * (s[i] + s[j]) * (nl.f[k] * (p.x[i] - p.x[j]));
       if constexpr (Energy) {
         const Vec vij = p.v[i] - p.v[j];
         work += p.m[j] * nl.f[k] * vij.dot((s_mean[i] + s_mean[j]) * (p.x[i] - p.x[j]));
@@ -97,8 +75,7 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms&
         heat += p.m[j] * pi * vij.dot(grad);
       }
     }
-    if constexpr (F == Force::plain) p.a[i] += acc;
-    if constexpr (F == Force::consistent) p.a[i] += acc / p.rho[i];  // V_i / m_i
+    if constexpr (Momentum) p.a[i] += acc;
     if constexpr (Viscosity) {
       p.a[i] += acc_viscous;
       p.viscous_heating[i] = 0.5 * heat;
@@ -108,52 +85,34 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms&
   }
 }
 
-template <int Dim, Force F, bool Viscosity>
-void with_energy(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms& t,
-                 const CorrectionCoefficients<Dim>* rk) {
-  if constexpr (F == Force::consistent) {
-    // The consistent force's energy equation is per particle (energy_equation_consistent).
-    if (t.energy_equation)
-      throw std::logic_error("pair_terms: the plain pair work with the consistent force");
-    pair_loop<Dim, F, Viscosity, false>(p, nl, t, rk);
-  } else if (t.energy_equation) {
-    pair_loop<Dim, F, Viscosity, true>(p, nl, t, rk);
-  } else {
-    pair_loop<Dim, F, Viscosity, false>(p, nl, t, rk);
-  }
+template <int Dim, bool Momentum, bool Viscosity>
+void with_energy(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms& t) {
+  if (t.energy_equation)
+    pair_loop<Dim, Momentum, Viscosity, true>(p, nl, t);
+  else
+    pair_loop<Dim, Momentum, Viscosity, false>(p, nl, t);
 }
 
-template <int Dim, Force F>
-void with_viscosity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms& t,
-                    const CorrectionCoefficients<Dim>* rk) {
+template <int Dim, bool Momentum>
+void with_viscosity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms& t) {
   if (t.viscosity != nullptr)
-    with_energy<Dim, F, true>(p, nl, t, rk);
+    with_energy<Dim, Momentum, true>(p, nl, t);
   else
-    with_energy<Dim, F, false>(p, nl, t, rk);
+    with_energy<Dim, Momentum, false>(p, nl, t);
 }
 
 }  // namespace
 
 template <int Dim>
-void pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms& terms,
-                const CorrectionCoefficients<Dim>* rk) {
-  switch (terms.force) {
-    case Force::none:
-      if (terms.viscosity != nullptr || terms.energy_equation) with_viscosity<Dim, Force::none>(p, nl, terms, rk);
-      return;
-    case Force::plain:
-      with_viscosity<Dim, Force::plain>(p, nl, terms, rk);
-      return;
-    case Force::consistent:
-      if (rk == nullptr) throw std::logic_error("pair_terms: the consistent force without the correction");
-      with_viscosity<Dim, Force::consistent>(p, nl, terms, rk);
-      return;
-  }
+void plain_pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms& terms) {
+  if (!terms.momentum && terms.viscosity == nullptr && !terms.energy_equation) return;
+  if (terms.momentum)
+    with_viscosity<Dim, true>(p, nl, terms);
+  else
+    with_viscosity<Dim, false>(p, nl, terms);
 }
 
-template void pair_terms<2>(Particles<2>&, const NeighbourList<2>&, const PairTerms&,
-                            const CorrectionCoefficients<2>*);
-template void pair_terms<3>(Particles<3>&, const NeighbourList<3>&, const PairTerms&,
-                            const CorrectionCoefficients<3>*);
+template void plain_pair_terms<2>(Particles<2>&, const NeighbourList<2>&, const PlainPairTerms&);
+template void plain_pair_terms<3>(Particles<3>&, const NeighbourList<3>&, const PlainPairTerms&);
 
 }  // namespace anvil

@@ -28,23 +28,19 @@ void update_pressure(Particles<Dim>& p, const std::vector<Material>& materials);
 template <int Dim>
 void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials);
 
-// pair_forces.cpp: the pair terms of the step's end in one pass over the pairs, any of: the
-// internal force, plain (eq (2), momentum.cpp) or consistent (the adjoint of the corrected
-// velocity gradient, momentum_consistent; needs rk), the viscosity's Pi_ij and its heating
+// pair_forces.cpp: the plain-kernel pair terms of the step's end in one pass over the pairs,
+// any of: eq (2)'s internal force (momentum.cpp), the viscosity's Pi_ij and its heating
 // (artificial_viscosity.cpp; the heating goes to de too when viscous_heating_to_energy) and
-// eq (3)'s pair work of the plain force (energy_equation.cpp). momentum(),
-// momentum_consistent(), artificial_viscosity() and energy_equation() are this with one part
-// on; the solver runs the parts that are on together.
-struct PairTerms {
-  enum class Force { none, plain, consistent };
-  Force force = Force::none;
+// eq (3)'s pair work (energy_equation.cpp). momentum(), artificial_viscosity() and
+// energy_equation() are this with one part on; the solver runs the parts that are on together.
+struct PlainPairTerms {
+  bool momentum = false;
   const ArtificialViscosity* viscosity = nullptr;  // off when null
   bool viscous_heating_to_energy = false;
-  bool energy_equation = false;  // not with Force::consistent (its energy equation is per particle)
+  bool energy_equation = false;
 };
 template <int Dim>
-void pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PairTerms& terms,
-                const CorrectionCoefficients<Dim>* rk = nullptr);
+void plain_pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms& terms);
 
 // momentum.cpp, eq (2) without Pi: the internal force with the plain kernel.
 template <int Dim>

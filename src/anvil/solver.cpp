@@ -377,17 +377,23 @@ class SphSolver final : public Solver {
     if (heating) add("heating", false, [this] { heat_from_plastic_work(p_, cfg_.materials, dt_); });
     add("equation_of_state", true, [this] { update_pressure(p_, cfg_.materials); });
     const bool consistent = fx.correction && cfg_.effects.correction->consistent_momentum;
-    {
-      // The force, the viscosity and (with the plain force) the energy equation's pair work in
-      // one pass over the pairs (pair_forces.cpp); the stage is named after every part it runs.
-      // The consistent force's energy equation is per particle, a stage of its own below.
-      const PairTerms terms{.force = consistent ? PairTerms::Force::consistent : PairTerms::Force::plain,
-                            .viscosity = fx.viscosity ? &*cfg_.effects.viscosity : nullptr,
-                            .viscous_heating_to_energy = fx.energy.has_value(),
-                            .energy_equation = fx.energy.has_value() && !consistent};
-      const std::string name = std::string("momentum") + (fx.viscosity ? "+artificial_viscosity" : "") +
-                               (terms.energy_equation ? "+energy_equation" : "");
-      add(name, true, [this, terms] { pair_terms(p_, nl_, terms, &rk_); });
+    if (consistent) {
+      add("momentum", true, [this] { momentum_consistent(p_, nl_, rk_); });
+      if (fx.viscosity)
+        add("artificial_viscosity", true, [this] {
+          artificial_viscosity(p_, nl_, *cfg_.effects.viscosity, cfg_.effects.energy.has_value());
+        });
+    } else {
+      // The plain kernel's force, the viscosity and the energy equation's pair work in one
+      // pass over the pairs (pair_forces.cpp); the stage is named after every part it runs.
+      const PlainPairTerms terms{.momentum = true,
+                                 .viscosity = fx.viscosity ? &*cfg_.effects.viscosity : nullptr,
+                                 .viscous_heating_to_energy = fx.energy.has_value(),
+                                 .energy_equation = fx.energy.has_value()};
+      const std::string name = std::string("momentum") +
+                               (fx.viscosity ? "+artificial_viscosity" : "") +
+                               (fx.energy ? "+energy_equation" : "");
+      add(name, true, [this, terms] { plain_pair_terms(p_, nl_, terms); });
     }
     if (fx.artificial_stress)
       add("artificial_stress", true, [this] {

@@ -103,11 +103,10 @@ void consistent_force_balances_stress_power() {
 }
 
 // The solver runs the plain force, the viscosity (with its compression switch) and the energy
-// equation's pair work in one pass over the pairs (pair_forces.cpp), or the consistent force
-// and the viscosity: it must give the same bits as the passes one after the other, which the
-// rest of this file tests.
+// equation's pair work in one pass over the pairs (pair_forces.cpp): it must give the same
+// bits as the three passes one after the other, which the rest of this file tests.
 template <int Dim>
-void fused_pass_equals_separate_passes(bool consistent) {
+void fused_pass_equals_separate_passes() {
   auto p = random_state<Dim>(7);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -125,22 +124,12 @@ void fused_pass_equals_separate_passes(bool consistent) {
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
   ArtificialViscosity av;
   av.compression_switch = true;
-  CorrectionCoefficients<Dim> rk;
-  compute_kernel_correction(p, nl, 1e8, rk);
   auto separate = p;
-  if (consistent) {
-    momentum_consistent(separate, nl, rk);
-    artificial_viscosity(separate, nl, av, true);
-    pair_terms(p, nl,
-               PairTerms{.force = PairTerms::Force::consistent, .viscosity = &av, .viscous_heating_to_energy = true},
-               &rk);
-  } else {
-    momentum(separate, nl);
-    artificial_viscosity(separate, nl, av, true);
-    energy_equation(separate, nl);
-    pair_terms(p, nl, PairTerms{.force = PairTerms::Force::plain, .viscosity = &av,
-                                .viscous_heating_to_energy = true, .energy_equation = true});
-  }
+  momentum(separate, nl);
+  artificial_viscosity(separate, nl, av, true);
+  energy_equation(separate, nl);
+  plain_pair_terms(p, nl, PlainPairTerms{.momentum = true, .viscosity = &av,
+                                         .viscous_heating_to_energy = true, .energy_equation = true});
   std::size_t heated = 0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     for (int d = 0; d < Dim; ++d) ASSERT_EQ(p.a[i][d], separate.a[i][d]) << i;
@@ -151,10 +140,8 @@ void fused_pass_equals_separate_passes(bool consistent) {
   EXPECT_GT(heated, p.owned / 2);  // the viscosity did act: random velocities approach
 }
 
-TEST(EnergyEquation, FusedPassEqualsSeparatePasses2D) { fused_pass_equals_separate_passes<2>(false); }
-TEST(EnergyEquation, FusedPassEqualsSeparatePasses3D) { fused_pass_equals_separate_passes<3>(false); }
-TEST(EnergyEquation, FusedConsistentPassEqualsSeparatePasses2D) { fused_pass_equals_separate_passes<2>(true); }
-TEST(EnergyEquation, FusedConsistentPassEqualsSeparatePasses3D) { fused_pass_equals_separate_passes<3>(true); }
+TEST(EnergyEquation, FusedPassEqualsSeparatePasses2D) { fused_pass_equals_separate_passes<2>(); }
+TEST(EnergyEquation, FusedPassEqualsSeparatePasses3D) { fused_pass_equals_separate_passes<3>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork2D) { heating_balances_force_work<2>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork3D) { heating_balances_force_work<3>(); }
 TEST(EnergyEquation, ConsistentForceBalancesCorrectedStressPower2D) {
