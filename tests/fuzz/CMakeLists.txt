@@ -14,7 +14,7 @@ endfunction()
 anvil_add_fuzzer(scene_fuzzer SOURCES scene_fuzzer.cpp LIBS anvil::solver
   DEFINITIONS ANVIL_FUZZ_SCENE_FILE="${PROJECT_SOURCE_DIR}/tests/bad_input/fuzz_input.yaml")
 # Meshes: one target per format, the extension being what picks assimp's reader.
-foreach(format IN ITEMS stl obj ply off)
+foreach(format IN ITEMS stl obj ply off gltf glb)
   anvil_add_fuzzer(mesh_${format}_fuzzer SOURCES mesh_fuzzer.cpp LIBS anvil::geometry
     DEFINITIONS ANVIL_FUZZ_EXTENSION=".${format}")
 endforeach()
