@@ -135,6 +135,20 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> fields,
                                const PenaltyContact& params, double time, double dt,
                                ContactBroadPhase& broad);
 
+// contact_spread.cpp (contact.spread: kernel): each contact particle's force shared out over
+// the particles within its kernel in proportion to their share of the body's surface along
+// its normal. rk: the correction's coefficients with the consistent force, null with the
+// plain one. The scratch arrays are kept between calls.
+template <int Dim>
+struct ContactSpreadScratch {
+  std::vector<char> need;
+  std::vector<typename Particles<Dim>::Vec> share, spread;
+  std::vector<double> total;
+};
+template <int Dim>
+void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>* rk,
+                           std::vector<typename Particles<Dim>::Vec>& force, ContactSpreadScratch<Dim>& scratch);
+
 // xsph.cpp: the XSPH velocity correction used when particles drift.
 template <int Dim>
 void xsph(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Xsph& params,

@@ -12,6 +12,7 @@ anvil_add_test(solver_end_to_end_test SOURCES end_to_end_test.cpp LIBS anvil::so
 anvil_add_test(solver_drop_test SOURCES drop_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_effect_modules_test SOURCES effect_modules_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_mass_scaling_test SOURCES mass_scaling_test.cpp LIBS anvil::solver)
+anvil_add_test(solver_contact_spread_test SOURCES contact_spread_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_state_test SOURCES state_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_step_schedule_test SOURCES step_schedule_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_constitutive_path_test SOURCES constitutive_path_test.cpp LIBS anvil::solver)

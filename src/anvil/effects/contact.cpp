@@ -49,6 +49,9 @@ class ContactModule final : public Effect<Dim> {
       s_.reactions = std::move(o.reactions);
       s_.max_penetration = o.max_penetration;
       s_.friction_power = o.friction_power;
+      if (params_.spread)
+        spread_contact_forces(s_.p, s_.nl, consistent_momentum(s_.config) ? &s_.rk : nullptr, fields_.force,
+                              spread_scratch_);
     });
   }
   void save(output::CheckpointWriter& out) const override { const_cast<ContactModule*>(this)->persist(out); }
@@ -66,6 +69,7 @@ class ContactModule final : public Effect<Dim> {
   ContactFields<Dim> fields_;
   const std::vector<char>* is_boundary_ = nullptr;
   ContactBroadPhase broad_;
+  ContactSpreadScratch<Dim> spread_scratch_;
 };
 
 }  // namespace
@@ -83,6 +87,7 @@ void contact_read(scene::MapReader& r, int, Effects& effects) {
   pc.rate_factor = r.number("rate_factor", pc.rate_factor, scene::Range::non_negative());
   pc.depth_factor = r.number("depth_factor", pc.depth_factor, scene::Range::positive());
   pc.allow_initial_penetration = r.choice("initial_penetration", {"allow", "penalise"}, "allow") == "allow";
+  pc.spread = r.choice("spread", {"none", "kernel"}, "none") == "kernel";
   if (auto f = r.switch_section("friction")) {
     Friction fr{};
     fr.coefficient = f->number("coefficient", scene::Range::non_negative());

@@ -17,6 +17,10 @@ struct PenaltyContact {  // eqs (22)-(27)
   // and only what goes beyond it is penalised, the allowance shrinking as the particle
   // comes out (penalty_contact.cpp).
   bool allow_initial_penetration = false;
+  // false: the force of (24) acts on the penetrating particle, as in the paper; true
+  // (spread: kernel): it is shared out over the particles within that particle's kernel in
+  // proportion to their share of the surface (contact_spread.cpp).
+  bool spread = false;
   std::optional<Friction> friction;
 };
 // How far from a particle the contact (penalty_contact.cpp) looks for a target surface: its
