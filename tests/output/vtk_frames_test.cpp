@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <regex>
 #include <vector>
@@ -278,6 +279,32 @@ TEST_F(FrameSeriesTest, RefusesTimesThatDoNotIncreaseAndFramesWithoutPositions) 
   const std::vector<SurfaceData> two_targets(2);
   EXPECT_THROW(series.write_frame(2.0, fields(), two_targets), std::invalid_argument);
   EXPECT_EQ(pvd_entries(dir / "series.pvd").size(), 2u);
+}
+
+// A new run in a folder an earlier, longer run wrote: the earlier frames go (a run's last
+// frame in frames/ is then its own), a resumed run keeps those before its checkpoint, and
+// files that are not frames stay.
+TEST_F(FrameSeriesTest, AnEarlierRunsFramesBeyondThisRunsAreRemoved) {
+  const auto dir = scratch_dir();
+  {
+    FrameSeries earlier(dir, targets_);
+    for (double t : {0.0, 0.1, 0.2, 0.3}) earlier.write_frame(t, fields());
+  }
+  std::filesystem::create_directories(dir / "frames");
+  for (const char* other : {"frames/notes.txt", "frames/particles_final.vtu", "frames/particles_000009.vtk"})
+    std::ofstream(dir / other) << "kept\n";
+  {
+    FrameSeries resumed(dir, targets_, {0.0, 0.1});  // resumed after its second frame
+    EXPECT_TRUE(std::filesystem::exists(dir / resumed.particle_file(1)));
+    EXPECT_TRUE(std::filesystem::exists(dir / resumed.target_file(0, 1)));
+    EXPECT_FALSE(std::filesystem::exists(dir / resumed.particle_file(2)));
+    EXPECT_FALSE(std::filesystem::exists(dir / resumed.target_file(0, 3)));
+  }
+  FrameSeries fresh(dir, targets_);
+  fresh.write_frame(0.0, fields());
+  EXPECT_THAT(file_names(dir / "frames"),
+              ::testing::UnorderedElementsAre("notes.txt", "particles_final.vtu", "particles_000009.vtk",
+                                              "particles_000000.vtu", "target_upper_die_000000.vtp"));
 }
 
 TEST_F(FrameSeriesTest, TargetNamesThatShareAFileNameAreRefusedUpFront) {

@@ -42,6 +42,36 @@ std::string xml_escaped(const std::string& text) {
   return out;
 }
 
+// The frame number of a file this writer names (particles_NNNNNN.vtu,
+// target_STEM_NNNNNN.vtp), or -1 for any other file.
+long frame_number(const std::string& name) {
+  const bool ours = (name.rfind("particles_", 0) == 0 && name.ends_with(".vtu")) ||
+                    (name.rfind("target_", 0) == 0 && name.ends_with(".vtp"));
+  if (!ours || name.size() < 11) return -1;
+  const std::string digits = name.substr(name.size() - 10, 6);
+  if (name[name.size() - 11] != '_' || !std::all_of(digits.begin(), digits.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return -1;
+  return std::stol(digits);
+}
+
+// Removes the frames an earlier run left in the folder beyond the first `kept` (a resumed run
+// keeps those up to its checkpoint, a new run none), so that the folder holds this run's
+// frames only: a longer earlier run's last frames would otherwise pass for this one's.
+void remove_later_frames(const fs::path& folder, std::size_t kept) {
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const long number = frame_number(it->path().filename().string());
+    if (number < 0 || static_cast<std::size_t>(number) < kept) continue;
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+    if (rm)
+      throw OutputError(fmt::format("cannot remove the earlier run's frame {}: {}; remove it or choose another --out",
+                                    it->path().string(), rm.message()));
+  }
+  if (ec)
+    throw OutputError(fmt::format("cannot list the output folder '{}': {}", folder.string(), ec.message()));
+}
+
 }  // namespace
 
 FrameSeries::FrameSeries(fs::path dir, std::vector<Target> targets, const std::vector<double>& earlier_frames)
@@ -70,6 +100,7 @@ FrameSeries::FrameSeries(fs::path dir, std::vector<Target> targets, const std::v
     for (std::size_t t = 0; t + 1 < parts_.size(); ++t) entries_.push_back({time, t + 1, target_file(t, frame_count_)});
     ++frame_count_;
   }
+  remove_later_frames(dir_ / frames_folder, frame_count_);
   write_pvd();
 }
 
