@@ -41,7 +41,13 @@
 # Spacing 0.625 mm, 16 particles across (3216 particles on rings, each ring its annulus'
 # exact area, so the billet has its nominal area A0 and mass); the scheme of the Taylor bars
 # (the kernel correction with the consistent internal force, the viscosity's compression
-# switch, boundary detection, penalty contact); a frame every 50 um of stroke.
+# switch, boundary detection, penalty contact) with the contact force shared out over the
+# particle layers under each die (contact.spread: kernel, docs/method.md section 6). With
+# the paper's contact instead (spread: none) the layer on each die carries about half the
+# stress of the billet, and the rest of its state goes into a membrane tension that holds
+# the faces back as friction would: the side barrels (spread 8.9 %), the plastic strain next
+# to the dies stays at 0.5 against 0.75 in the middle, and the force misses the tolerance
+# (RMS 4.5 %, largest -15.6 %). A frame every 50 um of stroke.
 name: upsetting_frictionless
 dimension: 3
 units: mm
@@ -87,5 +93,5 @@ effects:
   viscosity: {switch: compression}
   correction: {momentum: consistent}
   boundary: {threshold: 0.85}
-  contact: true
+  contact: {spread: kernel}
   mass_scaling: {target_dt: 6.0e-7}

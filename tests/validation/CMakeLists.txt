@@ -24,15 +24,17 @@
 # are bounded by 15 %, 30 % and 15 %; measured: RMS 2.2 .. 6.3 %, largest -5.2 .. -21.9 % (at
 # the face, where two rings make the D0/4 foot), W -4.2 .. +4.2 %. A foot that does not spread
 # misses the 30 % at 190 m/s (the undeformed radius is 44 % under the test's at the face).
-# upsetting_frictionless runs twice as coarse (8 particles across the billet, 400 particles,
-# the same 8400 steps: about 40 s on one thread). Measured: top-die force against
-# homogeneous compression RMS 5.5 %, largest -16.5 % (at a true strain of 0.11: at this
-# spacing the force dips by 10-17 % over stretches of the stroke while particle layers
-# rearrange at the dies), kinetic/internal energy 2.4 % over the compared stroke. The bounds,
-# RMS 10 % and largest 25 %, leave room for that and still fail a billet without hardening:
-# the same run with a perfectly plastic 792 MPa (Johnson-Cook's A) gives RMS 33 % and
-# largest -46 %. They do not catch an error of the rate term (6-7 %) or of the heating
-# (up to 14 %) alone; the full run's 3 % is meant to. Quasi-static: the full 5 %.
+# upsetting_frictionless runs twice as coarse (8 particles across the billet, 400 particles)
+# and stops at 2.2 ms, a true strain of 0.25 (3700 steps, about 20 s on one thread): below a
+# height of 4h (7.5 mm at that spacing) the layers the two dies cut overlap and the contact's
+# spread (contact.spread: kernel) no longer holds (cases/validation/README.md, "Frictionless
+# upsetting: the die layers"). Measured: top-die force against homogeneous compression RMS
+# 2.4 %, largest +3.7 % (at the end of the quick stroke), kinetic/internal energy 0.3 % over
+# the compared stroke. The bounds, RMS and largest 5 %, fail a billet without hardening
+# (perfectly plastic at Johnson-Cook's A: 30 % low by a true strain of 0.25) and the die
+# layers of the paper's contact (spread: none: largest -16.5 % at this spacing); an error of
+# the rate term alone (6-7 %) is at their edge, the heating's (4 % by 0.25) inside them: the
+# full run's 3 % is meant for those. Quasi-static: the full 5 %.
 # The full-resolution table is cases/validation/results.md, written by tools/validate.
 find_program(ANVIL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT ANVIL_DEBIAN_PYTHON)

@@ -8,6 +8,8 @@ the text above it kept.
 """
 import json, math, os, re, tempfile, unittest
 
+import numpy as np
+
 from anvil_validate import cli, elastic_bar, report, upsetting
 from anvil_validate.rows import (AtLeast, Difference, Info, Measurement, Relative, Row, judge,
                                  kept_rows, markdown_table, read_csv, with_carries, write_csv)
@@ -214,6 +216,31 @@ class UpsettingOracleTest(unittest.TestCase):
         self.assertAlmostEqual(eps, math.log(2) - sigma / 200e9, delta=1e-12)
         expected = (792e6 + 510e6 * eps ** 0.26) * (1 + 0.014 * math.log(1.0 / 5e-3))
         self.assertAlmostEqual(sigma / expected, 1, delta=1e-12)
+
+
+class UpsettingFrictionTest(unittest.TestCase):
+    """The smoothing of the friction cases' forces: a line through the steps, unbiased."""
+
+    def test_a_line_is_kept_exactly_and_a_sawtooth_on_it_averaged_out(self):
+        x = np.linspace(0.0, 5e-3, 101)  # a row every 50 um, as the runs write
+        line = 80e3 + 2.4e7 * x
+        np.testing.assert_allclose(upsetting.local_fit(x, line, 0.5e-3), line, rtol=1e-12)
+        # steps of 4 kN every 0.2 mm: the fit over 0.5 mm stays within a step's half of the line
+        saw = line + 4e3 * ((x / 0.2e-3) % 1.0 - 0.5)
+        fitted = upsetting.local_fit(x, saw, 0.5e-3)
+        self.assertLess(np.max(np.abs(fitted - line)), 2e3)
+        self.assertGreater(np.max(np.abs(saw - line)), 1.9e3)  # the steps were there
+
+    def test_the_friction_coefficient_comes_from_the_resolved_contact(self):
+        class Scene:
+            def __init__(self, contact):
+                self.contact = contact
+
+            def get(self, *keys):
+                return self.contact
+        self.assertEqual(upsetting.friction_coefficient(Scene({"friction": {"coefficient": 0.3}})), 0.3)
+        self.assertEqual(upsetting.friction_coefficient(Scene({"friction": False})), 0.0)
+        self.assertEqual(upsetting.friction_coefficient(Scene(True)), 0.0)
 
 
 class OutlineDocTest(unittest.TestCase):

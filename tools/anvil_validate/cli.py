@@ -36,6 +36,8 @@ def run_case(case, a):
         cmd = [a.anvil, "run", scene, "--out", out]
         if a.quick:
             cmd += ["--spacing-factor", str(case.quick_factor)]
+            if case.quick_end_time is not None:
+                cmd += ["--end-time", repr(case.quick_end_time)]
         cmd += a.anvil_args
         print("running:", " ".join(cmd), flush=True)
         p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

@@ -97,7 +97,7 @@ on the undeformed bar).
 
 
 UPSETTING = "upsetting_frictionless"
-UPSETTING_DOC_HEAD = """## Frictionless upsetting: force against stroke
+UPSETTING_DOC_HEAD = """## Upsetting: force against stroke
 
 Written by `tools/validate` (with its table); the plot is `images/force_upsetting_frictionless.png`.
 A 4340 steel cylinder (Johnson-Cook, adiabatic heating) is pressed to half its height between a
@@ -113,7 +113,12 @@ compliance and of the stress wave the die's sudden start sets ringing. Checked: 
 relative force difference over the compared stroke and the kinetic over the internal energy
 there (quasi-static). Reported: the side's straightness, the spread of the outermost particle
 centres of bands one spacing high along the final height over the homogeneous radius
-R0 sqrt(H0/H) (0 for a straight side), and the added mass of the mass scaling.
+R0 sqrt(H0/H) (0 for a straight side), and the added mass of the mass scaling. The same
+billet with Coulomb friction 0.1 and 0.3 at the dies (`upsetting_mu01.yaml`,
+`upsetting_mu03.yaml`) has no closed form: its force is compared with that of the FE billet of
+`tools/taylor_fe` with the same friction (cases/validation/upsetting_fe.md), both fitted by a
+line over 0.5 mm of stroke around each point (the side lands on the dies in steps), over the
+same stroke; the bulge diameter is reported.
 """
 
 
@@ -146,6 +151,30 @@ def _upsetting_plot(run, path):
     ax.set_xlabel("stroke (mm)")
     ax.set_ylabel("force (kN)")
     ax.set_title(f"{run.scene.get('name')}, particle spacing {run.spacing * 1e3:.3g} mm", fontsize=9)
+    save_plot(plt, fig, ax, path, "lower right")
+
+
+UPSETTING_FRICTION = ["upsetting_mu01", "upsetting_mu03"]
+
+
+def _friction_plot(runs, path):
+    """The top-die force against the stroke of the upsetting runs with friction, each with
+    its FE billet, and the frictionless homogeneous force."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.0, 4.0))
+    for k, run in enumerate(runs):
+        c = upsetting.compare(run)
+        mu = upsetting.friction_coefficient(run.scene)
+        fe_stroke, fe_force, _ = upsetting.fe_upsetting(mu)
+        ax.plot(c["stroke"] * 1e3, c["simulated"] / 1e3, f"C{k}-", linewidth=1.4, label=f"Anvil (SPH), mu {mu:g}")
+        ax.plot(fe_stroke * 1e3, fe_force / 1e3, f"C{k}--", linewidth=1.2, label=f"FE billet (tools/taylor_fe), mu {mu:g}")
+        if k == 0:
+            ax.plot(c["stroke"] * 1e3, c["force"] / 1e3, "k:", linewidth=1.0, label="homogeneous compression (mu 0)")
+    ax.set_xlabel("stroke (mm)")
+    ax.set_ylabel("force (kN)")
+    ax.set_title(f"upsetting with friction, particle spacing {runs[0].spacing * 1e3:.3g} mm", fontsize=9)
     save_plot(plt, fig, ax, path, "lower right")
 
 
@@ -214,12 +243,19 @@ def write_outline_doc(table, runs_dir, quick, cases, argv, docs_dir):
     plot = os.path.join(images, f"force_{UPSETTING}.png")
     if UPSETTING in cases and os.path.exists(os.path.join(run.out, "history.csv")):
         _upsetting_plot(run, plot)
-    up_rows = [r for r in table if r.scene == UPSETTING]
+    friction_runs = [Run(os.path.join(runs_dir, name + ("_quick" if quick else ""))) for name in UPSETTING_FRICTION]
+    friction_plot = os.path.join(images, "force_upsetting_friction.png")
+    if (any(name in cases for name in UPSETTING_FRICTION)
+            and all(os.path.exists(os.path.join(r.out, "history.csv")) for r in friction_runs)):
+        _friction_plot(friction_runs, friction_plot)
+    up_rows = [r for r in table if r.scene in [UPSETTING] + UPSETTING_FRICTION]
     upsetting_text = (UPSETTING_DOC_HEAD + "\nThe rows of the table this was written with ("
                       + command + ") and the force against the stroke.\n\n"
                       + markdown_table(up_rows) + "\n")
     if os.path.exists(plot):
         upsetting_text += f"![{UPSETTING}: force against stroke](images/force_{UPSETTING}.png)\n"
+    if os.path.exists(friction_plot):
+        upsetting_text += "![upsetting with friction: force against stroke](images/force_upsetting_friction.png)\n"
     # A section whose cases are not checked now keeps its earlier text (its rows and plots
     # stay those it was written with); one seen for the first time is written from the table.
     old = {}
@@ -227,7 +263,8 @@ def write_outline_doc(table, runs_dir, quick, cases, argv, docs_dir):
         with open(doc) as f:
             old = _sections(f.read()[len(head):])
     generated = []
-    for text, names, fresh in ((outline_text, bars, True), (upsetting_text, [UPSETTING], bool(up_rows))):
+    for text, names, fresh in ((outline_text, bars, True),
+                               (upsetting_text, [UPSETTING] + UPSETTING_FRICTION, bool(up_rows))):
         heading = text.splitlines()[0].strip()
         if heading in old and not any(n in cases for n in names):
             generated.append(old[heading])

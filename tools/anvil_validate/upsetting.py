@@ -12,6 +12,7 @@ sigma(eps_p, v/H, T), every constant read from the run's resolved scene. Integra
 stroke (reference_force, fixed-point per step for the elastic share), the top die's force is
 F = sigma A."""
 import math
+import os
 
 import numpy as np
 
@@ -25,7 +26,7 @@ CARRIES = [("", "top-die force", "theory (homogeneous compression; the solver's 
 # The comparison starts at this true strain: below it the force is that of the elastic ramp
 # (the billet yields at sigma_y/E = 0.4 %), the penalty contact's compliance and the stress
 # wave the die's sudden start sets ringing; by 2 % the plastic strain is four times the
-# elastic one and the ringing has been damped (docs/validation.md, "Frictionless upsetting").
+# elastic one and the ringing has been damped (docs/validation.md, "Upsetting").
 START_STRAIN = 0.02
 
 
@@ -205,3 +206,99 @@ def check(name, run, tol):
         rows.append(Measurement("added mass / mass (mass scaling)", None,
                                 float(body["added_mass_over_mass"]), Info()))
     return with_carries(rows, CARRIES, name)
+
+
+# Upsetting with friction (cases/validation/upsetting_mu01.yaml, upsetting_mu03.yaml): no
+# closed form, so the reference is the same problem computed by the independent axisymmetric
+# FE code tools/taylor_fe (cases/validation/upsetting_fe.md), stored per friction
+# coefficient as data/fe_upsetting_muNN.csv (NN = 10 mu; columns stroke_m, force_N,
+# bulge_radius_m, ...). With friction the side lands on the dies one ring of nodes or
+# particles at a time, so both forces come in steps: each is smoothed by a straight line
+# fitted over SMOOTHING of stroke around each point (the FE study's measure, converged to
+# 1 % at mu = 0.3) before they are compared.
+FE_CARRIES = [("", "top-die force", "another code (axisymmetric FE, tools/taylor_fe, 32 x 64 elements: "
+                                    "0.6 % at mu 0.1, 1 % at mu 0.3 from the finest mesh)"),
+              ("", "bulge", "another code (axisymmetric FE, tools/taylor_fe: converged to 0.1 %)"),
+              ("", "", "-")]
+SMOOTHING = 0.5e-3  # m of stroke
+
+
+def friction_coefficient(scene):
+    """The contact's Coulomb coefficient in the resolved scene (0 without friction)."""
+    contact = scene.get("effects", "contact")
+    friction = contact.get("friction") if isinstance(contact, dict) else None
+    return float(friction["coefficient"]) if isinstance(friction, dict) else 0.0
+
+
+def fe_upsetting(mu):
+    """The FE run for this friction coefficient: stroke (m), force (N), final bulge radius (m)."""
+    import csv
+    from . import DATA
+    path = os.path.join(DATA, f"fe_upsetting_mu{round(10 * mu):02d}.csv")
+    if not os.path.exists(path):
+        raise SceneError(f"no FE reference {path} for friction {mu:g}: make it with tools/taylor_fe "
+                         "--upsetting (cases/validation/upsetting_fe.md)")
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    stroke = np.array([float(r["stroke_m"]) for r in rows])
+    force = np.array([float(r["force_N"]) for r in rows])
+    return stroke, force, float(rows[-1]["bulge_radius_m"])
+
+
+def local_fit(x, y, width):
+    """y at each x from a straight line fitted to the points within width/2 of it (one-sided
+    at the ends): the steps averaged out, a steadily rising force not biased."""
+    out = np.empty(len(x))
+    for k, xk in enumerate(x):
+        near = np.abs(x - xk) <= 0.5 * width + 1e-12
+        if near.sum() < 3:
+            out[k] = y[k]
+            continue
+        slope, intercept = np.polyfit(x[near] - xk, y[near], 1)
+        out[k] = intercept
+    return out
+
+
+def check_friction(name, run, tol):
+    c = compare(run)
+    r, w = c["r"], c["window"]
+    mu = friction_coefficient(run.scene)
+    fe_stroke, fe_force, fe_bulge = fe_upsetting(mu)
+    # Each fit uses the compared stroke only, so that no line mixes in the elastic ramp (the
+    # FE billet starts with the velocities of homogeneous compression, the SPH one at rest).
+    stroke = c["stroke"][w]
+    sim = local_fit(stroke, c["simulated"][w], SMOOTHING)
+    in_fe = fe_stroke >= stroke[0]
+    fe = np.interp(stroke, fe_stroke[in_fe], local_fit(fe_stroke[in_fe], fe_force[in_fe], SMOOTHING))
+    rel = (sim - fe) / fe
+    k = int(np.argmax(np.abs(rel)))
+    strain_at = math.log(r["H0"] / (r["H0"] - stroke[k]))
+    final_strain = math.log(r["H0"] / (r["H0"] - c["stroke"][-1]))
+    rows = [
+        Measurement(f"top-die force against the FE billet, RMS relative difference (true strain "
+                    f"{START_STRAIN:g} to {final_strain:.2f}, both line-fitted over {SMOOTHING * 1e3:g} mm)",
+                    0.0, float(np.sqrt(np.mean(rel * rel))), Difference(tol["force_rms"])),
+        Measurement(f"top-die force against the FE billet, largest relative difference (at true "
+                    f"strain {strain_at:.3f})", 0.0, float(rel[k]), Difference(tol["force_max"])),
+        Measurement("top-die force at the end of the stroke (kN), FE billet", fe[-1] / 1e3, sim[-1] / 1e3, Info()),
+        Measurement("top-die force at the end over the frictionless homogeneous one", None,
+                    float(sim[-1] / c["force"][-1]), Info()),
+        Measurement("the FE billet's force at the end over the frictionless homogeneous one", None,
+                    float(fe[-1] / c["force"][-1]), Info()),
+    ]
+    # The bulge: the largest radius of the side, the outermost particle centre of the bands
+    # one spacing high plus half a spacing stretched as the homogeneous cylinder's radius.
+    # Reported, not checked: on the frictionless billet, whose side is straight, the same
+    # measure gives 7.43 mm against the exact 7.07 (+5 %; the outermost centre of a band is
+    # that of its most displaced particle, and the particles on the side jitter by about
+    # half a spacing), the size of the tolerance the bulge would be held to.
+    x, _ = run.last_frame
+    _, radii = barrel(x, run.spacing)
+    H_end = r["H0"] - c["stroke"][-1]
+    bulge = 2 * (radii.max() + 0.5 * run.spacing * math.sqrt(r["H0"] / H_end))
+    rows.append(Measurement("bulge diameter at the end (mm), against the FE billet's", 2 * fe_bulge * 1e3,
+                            bulge * 1e3, Info()))
+    ke_max = float(c["ke_ie"][w].max()) if c["ke_ie"] is not None else float("nan")
+    rows.append(Measurement("kinetic / internal energy, largest over the compared stroke", 0.0,
+                            ke_max, Difference(tol["ke_ie"])))
+    return with_carries(rows, FE_CARRIES, name)
