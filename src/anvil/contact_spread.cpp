@@ -76,8 +76,9 @@ double spread_weight(const VecOf<Dim>& n, const VecOf<Dim>& share_k, const VecOf
 }  // namespace
 
 template <int Dim>
-void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>* rk,
-                           std::vector<VecOf<Dim>>& force, ContactSpreadScratch<Dim>& scratch) {
+std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl,
+                                  const CorrectionCoefficients<Dim>* rk, std::vector<VecOf<Dim>>& force,
+                                  ContactSpreadScratch<Dim>& scratch) {
   using Vec = VecOf<Dim>;
   const std::size_t n = p.owned;
   auto& need = scratch.need;
@@ -95,7 +96,7 @@ void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, cons
     need[i] = 1;
     for (std::size_t e = nl.begin(i); e < nl.end(i); ++e) need[nl.j[e]] = 1;
   }
-  if (!any) return;
+  if (!any) return 0;
   surface_shares(p, nl, rk, need, share);
 
   // D_i over i and its neighbours.
@@ -120,9 +121,12 @@ void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, cons
 
   // Gathered by each k from the contact particles around it (the list is symmetric), so
   // the sums run in the list's order whatever the threads.
-#pragma omp parallel for schedule(dynamic, 64) if (threaded(n))
+  std::size_t overlaps = 0;
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : overlaps) if (threaded(n))
   for (std::size_t k = 0; k < n; ++k) {
     Vec g = Vec::Zero();
+    Vec first = Vec::Zero();  // the normal of the first contact k takes a share from
+    bool facing = false;
     if (need[k]) {
       const auto take = [&](std::size_t i, const Vec& x_ki) {
         const double f = force[i].norm();
@@ -131,7 +135,14 @@ void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, cons
           if (i == k) g += force[i];
           return;
         }
-        g += force[i] * (spread_weight<Dim>((force[i] / f).eval(), share[k], x_ki, p.h[i]) / total[i]);
+        const Vec ni = force[i] / f;
+        const double w = spread_weight<Dim>(ni, share[k], x_ki, p.h[i]);
+        if (w == 0.0) return;
+        if (first.squaredNorm() == 0.0)
+          first = ni;
+        else if (first.dot(ni) < -0.5)
+          facing = true;
+        g += force[i] * (w / total[i]);
       };
       take(k, Vec::Zero().eval());
       for (std::size_t e = nl.begin(k); e < nl.end(k); ++e) {
@@ -140,6 +151,7 @@ void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, cons
       }
     }
     spread[k] = g;
+    if (facing) ++overlaps;
   }
 
 #pragma omp parallel for schedule(static) if (threaded(n))
@@ -148,11 +160,12 @@ void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, cons
     p.a[k] += (spread[k] - force[k]) / p.m[k];
     force[k] = spread[k];
   }
+  return overlaps;
 }
 
-template void spread_contact_forces<2>(Particles<2>&, const NeighbourList<2>&, const CorrectionCoefficients<2>*,
-                                       std::vector<VecOf<2>>&, ContactSpreadScratch<2>&);
-template void spread_contact_forces<3>(Particles<3>&, const NeighbourList<3>&, const CorrectionCoefficients<3>*,
-                                       std::vector<VecOf<3>>&, ContactSpreadScratch<3>&);
+template std::size_t spread_contact_forces<2>(Particles<2>&, const NeighbourList<2>&, const CorrectionCoefficients<2>*,
+                                              std::vector<VecOf<2>>&, ContactSpreadScratch<2>&);
+template std::size_t spread_contact_forces<3>(Particles<3>&, const NeighbourList<3>&, const CorrectionCoefficients<3>*,
+                                              std::vector<VecOf<3>>&, ContactSpreadScratch<3>&);
 
 }  // namespace anvil

@@ -145,9 +145,14 @@ struct ContactSpreadScratch {
   std::vector<typename Particles<Dim>::Vec> share, spread;
   std::vector<double> total;
 };
+// Returns how many particles took shares from contacts facing each other (normals more than
+// 120 degrees apart): a part thinner than about 4h between two contacts, where the layers the
+// two surfaces cut overlap and each one's force is shared out as if the whole share were its.
 template <int Dim>
-void spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>* rk,
-                           std::vector<typename Particles<Dim>::Vec>& force, ContactSpreadScratch<Dim>& scratch);
+std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& nl,
+                                  const CorrectionCoefficients<Dim>* rk,
+                                  std::vector<typename Particles<Dim>::Vec>& force,
+                                  ContactSpreadScratch<Dim>& scratch);
 
 // xsph.cpp: the XSPH velocity correction used when particles drift.
 template <int Dim>

@@ -125,6 +125,13 @@ class SphSolver final : public Solver {
     }
     return views;
   }
+  std::vector<std::string> warnings() const override {
+    std::vector<std::string> out;
+    for (const auto& m : modules_)
+      if (std::string w = m->warning(); !w.empty()) out.push_back(std::move(w));
+    return out;
+  }
+
   std::vector<std::pair<std::string, std::size_t>> memory_use() const override {
     std::size_t scratch = stored_order_.capacity() * sizeof(double);
     for (const auto& a : scratch_) scratch += a.capacity() * sizeof(double);

@@ -124,6 +124,10 @@ class Solver {
   // not counted: they are the rest of the process's peak.
   virtual std::vector<std::pair<std::string, std::size_t>> memory_use() const = 0;
 
+  // The warnings of the effects' modules about the last evaluation (Effect::warning), in
+  // the modules' order; empty when none has one. The run prints each the first time.
+  virtual std::vector<std::string> warnings() const = 0;
+
   virtual EnergyBalance energy() const = 0;
   virtual std::vector<TargetReaction> reactions() const = 0;
   virtual double max_penetration() const = 0;  // m, over all particles, this step

@@ -30,12 +30,12 @@ constexpr double dx = 0.5e-3;
 // half a spacing above it, pressed from above by a die moving down at 2 m/s: in 10 us the
 // die goes 20 um (a strain of 0.33 %, about 0.8 GPa). The scheme of the forming scenes:
 // the kernel correction with the consistent force, boundary detection, penalty contact.
-SimulationConfig pressed_block(bool spread, bool consistent) {
+SimulationConfig pressed_block(bool spread, bool consistent, double height = 6e-3) {
   SimulationConfig c;
   c.dimension = 2;
   c.materials = {test::steel(false)};
-  c.bodies = {test::box_body(2, Vec3(0, 0, 0), Vec3(10e-3, 6e-3, 0), dx)};
-  auto top = geometry::make_plane(2, Vec3(0, 6e-3, 0), -Vec3::UnitY());
+  c.bodies = {test::box_body(2, Vec3(0, 0, 0), Vec3(10e-3, height, 0), dx)};
+  auto top = geometry::make_plane(2, Vec3(0, height, 0), -Vec3::UnitY());
   top->set_motion(geometry::make_constant_velocity(Vec3(0, -2.0, 0)));
   c.targets = {{"floor", geometry::make_plane(2, Vec3::Zero(), Vec3::UnitY())}, {"top", std::move(top)}};
   c.effects.energy = EnergyEquation{};
@@ -121,6 +121,17 @@ TEST(ContactSpread, KeepsTheTotalForceAndReachesTheRowsAbove) {
   ASSERT_GT(scale, 0);
   EXPECT_LT((total + reactions).norm(), 1e-12 * scale);
   EXPECT_GT(pushed_without_touching, 0u);
+}
+
+// The spread holds while the layers each die cuts (2h deep, 3 spacings at h = 1.5 dx) stay
+// apart: a block 12 spacings high is warned about by no module, one 4 spacings high (under
+// 4h between its dies) is, by the contact.
+TEST(ContactSpread, WarnsWhenTwoFacingContactsShareParticles) {
+  EXPECT_TRUE(press(pressed_block(true, true))->warnings().empty());
+  const auto thin = press(pressed_block(true, true, 4 * dx));
+  ASSERT_EQ(thin->warnings().size(), 1u);
+  EXPECT_NE(thin->warnings()[0].find("contact.spread"), std::string::npos);
+  EXPECT_TRUE(press(pressed_block(false, true, 4 * dx))->warnings().empty()) << "spread: none has no such limit";
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include "anvil/rules.hpp"
 #include "anvil/scene/strict_yaml.hpp"
 
+#include <fmt/format.h>
+
 #include <limits>
 
 namespace anvil {
@@ -50,9 +52,18 @@ class ContactModule final : public Effect<Dim> {
       s_.max_penetration = o.max_penetration;
       s_.friction_power = o.friction_power;
       if (params_.spread)
-        spread_contact_forces(s_.p, s_.nl, consistent_momentum(s_.config) ? &s_.rk : nullptr, fields_.force,
-                              spread_scratch_);
+        spread_overlaps_ = spread_contact_forces(s_.p, s_.nl, consistent_momentum(s_.config) ? &s_.rk : nullptr,
+                                                 fields_.force, spread_scratch_);
     });
+  }
+  std::string warning() const override {
+    if (spread_overlaps_ == 0) return {};
+    return fmt::format(
+        "contact.spread: {} particles lie under two contacts that face each other (a part thinner than about "
+        "4 smoothing lengths between them), where the spread counts each contact's share twice and the contact "
+        "force comes out too large; refine the spacing (about 6 particles across the thickness) or use "
+        "spread: none",
+        spread_overlaps_);
   }
   void save(output::CheckpointWriter& out) const override { const_cast<ContactModule*>(this)->persist(out); }
   void load(output::CheckpointReader& in) override { persist(in); }
@@ -70,6 +81,7 @@ class ContactModule final : public Effect<Dim> {
   const std::vector<char>* is_boundary_ = nullptr;
   ContactBroadPhase broad_;
   ContactSpreadScratch<Dim> spread_scratch_;
+  std::size_t spread_overlaps_ = 0;  // of the last evaluation
 };
 
 }  // namespace

@@ -100,6 +100,9 @@ class Effect {
   // Adds to the powers of the energy ledger what this effect does on the particles that
   // the ledger does not see in the particle arrays (a body force's work).
   virtual void add_powers(Powers&) const {}
+  // A condition of the last evaluation the run should warn about (Solver::warnings), or
+  // empty: a module whose result is known to lose accuracy in a situation says so.
+  virtual std::string warning() const { return {}; }
   // Bytes the module holds outside the field registry (Solver::memory_use).
   virtual std::vector<std::pair<std::string, std::size_t>> memory() const { return {}; }
   // What the module carries from one step to the next outside the field registry,

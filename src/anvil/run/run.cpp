@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <set>
+#include <string>
 
 namespace anvil::run {
 namespace {
@@ -278,12 +280,16 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   double max_h = 0;
   for (const auto& b : config.bodies) max_h = std::max(max_h, b.spacing * b.h_over_spacing);
   const StabilityGuard guard(config, loop.first_dt);
+  std::set<std::string> warned;  // the effects whose warning was printed
   const auto write_output = [&] {
     guard.check(*solver);  // never a bad state into a file
     const auto fields = solver->fields();
     series.write_frame(solver->time(), fields, contact_pressure.compute(config, fields, solver->time(), 2 * max_h));
     history.append(history_row(config, *solver, loop.step_penetration));
     loop.step_penetration = 0;
+    for (const std::string& w : solver->warnings())  // each effect's once, at its first frame
+      if (warned.insert(w.substr(0, w.find(':'))).second && options.on_note)
+        options.on_note(fmt::format("warning: t = {:.4g} s: {}", solver->time(), w));
     if (config.effects.mass_scaling && a_tool_presses(config, solver->reactions(), solver->time())) {
       const double ratio = kinetic_to_internal(solver->energy());
       if (ratio > quasi_static_limit && loop.max_kinetic_to_internal_pressing <= quasi_static_limit &&
