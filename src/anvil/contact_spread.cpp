@@ -21,12 +21,15 @@ namespace anvil {
 // face back like friction). Spread, each contact particle i's force f_i goes to the
 // particles k around it (i included) in proportion to their share along its normal n_i,
 // weighted by the kernel of their distance across n_i:
-//   f_k = sum_i f_i a_ik w_ik / D_i,  a_ik = max(0, n_i . s_k),
-//   w_ik = W(|x_ik - (x_ik . n_i) n_i|),  D_i = sum_k a_ik w_ik.
-// Each f_i is shared out whole (momentum and the reactions on the targets are unchanged);
-// under a flat die pressing a uniform stress the spread force is sigma . s_k on every k, so
-// the uniform state is in equilibrium layer by layer. n_i is the direction of f_i (with
-// friction it leans by at most atan(mu) from the surface normal).
+//   f_k = sum_i f_i a_ik w_ik / D_i,  a_ik = n_i . s_k (signed: the second layer's share
+//   is negative),  w_ik = W(|x_ik - (x_ik . n_i) n_i|),  D_i = sum_k a_ik w_ik,
+// over the k from h/2 in front of i to 2h behind it. Each f_i is shared out whole (momentum
+// and the reactions on the targets are unchanged); under a flat die pressing a uniform
+// stress the spread force is sigma . s_k on every k, so the uniform state is in equilibrium
+// layer by layer. n_i is the direction of f_i (with friction it leans by at most atan(mu)
+// from the surface normal). Between two facing contacts closer than about 4h the shares of
+// both surfaces meet in the same particles and each contact's force is shared out as if
+// they were its own: the count of such particles is returned, and the run warns.
 
 namespace {
 
