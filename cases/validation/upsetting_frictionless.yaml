@@ -21,15 +21,18 @@
 # the end) takes 12 % off it; the hardening adds 58 % to A at the end. Each is well above
 # the tolerance: without the rate term the end force would be 6 % lower, without heating
 # 14 % higher, without hardening 34 % lower.
-# Mass scaling (effects.mass_scaling, target_dt 0.6 us, about 12 times the stable step
-# without it): the billet's inertia is scaled about 150-fold (the added mass is 151 times
-# the billet's at this spacing, 37 times at the quick run's; summary.json
-# bodies.billet.added_mass), waves run 12 times slower and still cross the billet over 200
+# Mass scaling (effects.mass_scaling, target_dt 0.3 us, about 6 times the stable step
+# without it): the billet's inertia is scaled about 38-fold (the added mass is 37 times the
+# billet's at this spacing, 9 times at the quick run's; summary.json
+# bodies.billet.added_mass), waves run 6 times slower and still cross the billet over 400
 # times during the stroke. The die's sudden start sends a stress wave of rho c v sqrt(s),
-# about 550 MPa, under the yield stress. The run's own quasi-static figure (summary.json
-# quasi_static, and its warning) takes every frame the die presses in, the elastic ramp
-# included, where the internal energy is still nearly nothing (8-10 % there); the check
-# takes the compared stroke.
+# about 240 MPa, under the yield stress. With target_dt 0.6 us (151-fold, a 550 MPa wave)
+# the step count halves but the force right after yield dips to -3.0 % of the homogeneous
+# one (at a true strain of 0.025, where the ringing has not died down), on the tolerance's
+# line; at 0.3 us the largest difference is +2.2 %. The run's own quasi-static figure
+# (summary.json quasi_static, and its warning) takes every frame the die presses in, the
+# elastic ramp included, where the internal energy is still nearly nothing (5-6 % there);
+# the check takes the compared stroke.
 # Checked by tools/validate (tools/validate --case upsetting_frictionless; the quick version,
 # twice as coarse: tools/validate --quick --case upsetting_frictionless, or ctest -R
 # validation_quick:upsetting): the top die's force (history.csv top_die_fz) against F from a
@@ -43,8 +46,9 @@
 # (the kernel correction with the consistent internal force, the viscosity's compression
 # switch, boundary detection, penalty contact) with the contact force shared out over the
 # particle layers under each die (contact.spread: kernel, docs/method.md section 6). With
-# the paper's contact instead (spread: none) the layer on each die carries about half the
-# stress of the billet, and the rest of its state goes into a membrane tension that holds
+# the paper's contact instead (spread: none; figures at target_dt 0.6 us) the layer on each
+# die carries about half the stress of the billet, and the rest of its state goes into a
+# membrane tension that holds
 # the faces back as friction would: the side barrels (spread 8.9 %), the plastic strain next
 # to the dies stays at 0.5 against 0.75 in the middle, and the force misses the tolerance
 # (RMS 4.5 %, largest -15.6 %). A frame every 50 um of stroke.
@@ -94,4 +98,4 @@ effects:
   correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: {spread: kernel}
-  mass_scaling: {target_dt: 6.0e-7}
+  mass_scaling: {target_dt: 3.0e-7}

@@ -2,7 +2,7 @@
 # friction mu = 0.1 at both dies (3-D). The billet, its material, the dies, the stroke and
 # the scheme are those of upsetting_frictionless.yaml (its header gives the sources and the
 # reasons): a 10 x 10 mm AISI 4340 billet (Johnson-Cook, adiabatic heating) pressed to half
-# its height at 1 m/s, mass scaling to 0.6 us, 16 particles across, the contact force shared
+# its height at 1 m/s, mass scaling to 0.3 us, 16 particles across, the contact force shared
 # out over the layers under each die (contact.spread: kernel). Here the contact has friction:
 # the faces are held back, the side barrels and (at mu = 0.3) folds over onto the dies.
 # Reference (code to code): without friction there is a closed form; with it there is none,
@@ -63,4 +63,4 @@ effects:
   correction: {momentum: consistent}
   boundary: {threshold: 0.85}
   contact: {spread: kernel, friction: {coefficient: 0.1}}
-  mass_scaling: {target_dt: 6.0e-7}
+  mass_scaling: {target_dt: 3.0e-7}

@@ -25,16 +25,16 @@
 # the face, where two rings make the D0/4 foot), W -4.2 .. +4.2 %. A foot that does not spread
 # misses the 30 % at 190 m/s (the undeformed radius is 44 % under the test's at the face).
 # upsetting_frictionless runs twice as coarse (8 particles across the billet, 400 particles)
-# and stops at 2.2 ms, a true strain of 0.25 (3700 steps, about 20 s on one thread): below a
-# height of 4h (7.5 mm at that spacing) the layers the two dies cut overlap and the contact's
-# spread (contact.spread: kernel) no longer holds (cases/validation/README.md, "Frictionless
+# and stops at 1.3 ms, a true strain of 0.14 (4300 steps, about 20 s on one thread): from
+# about 1.35 ms the layers the two dies cut start to overlap in this coarse billet (the run
+# warns: contact.spread needs a part about 4h thick) and the spread force grows too large
+# (+4 % by a true strain of 0.22, +35 % at the end; cases/validation/README.md, "Frictionless
 # upsetting: the die layers"). Measured: top-die force against homogeneous compression RMS
-# 2.4 %, largest +3.7 % (at the end of the quick stroke), kinetic/internal energy 0.3 % over
-# the compared stroke. The bounds, RMS and largest 5 %, fail a billet without hardening
-# (perfectly plastic at Johnson-Cook's A: 30 % low by a true strain of 0.25) and the die
-# layers of the paper's contact (spread: none: largest -16.5 % at this spacing); an error of
-# the rate term alone (6-7 %) is at their edge, the heating's (4 % by 0.25) inside them: the
-# full run's 3 % is meant for those. Quasi-static: the full 5 %.
+# 1.3 %, largest +1.8 %, kinetic/internal energy 0.13 % over the compared stroke. The bounds
+# are the full run's, 3 %: they fail a billet without hardening (perfectly plastic at
+# Johnson-Cook's A: over 25 % low by a true strain of 0.14), an error of the rate term alone
+# (6-7 %) and the die layers of the paper's contact (spread: none: largest -16.5 % at this
+# spacing); the heating's error (under 2 % by 0.14) is the full run's to catch.
 # The full-resolution table is cases/validation/results.md, written by tools/validate.
 find_program(ANVIL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT ANVIL_DEBIAN_PYTHON)

@@ -10,12 +10,15 @@ elastic strain sigma/E; the temperature rises adiabatically by dT = beta sigma d
 (the scene's Taylor-Quinney share beta and specific heat); the flow stress is Johnson-Cook's
 sigma(eps_p, v/H, T), every constant read from the run's resolved scene. Integrated along the
 stroke (reference_force, fixed-point per step for the elastic share), the top die's force is
-F = sigma A."""
+F = sigma A. With friction at the dies there is no closed form: check_friction compares the
+same billet with an independent FE run of it."""
+import csv
 import math
 import os
 
 import numpy as np
 
+from . import DATA
 from .rows import Difference, Info, Measurement, with_carries
 from .runs import SceneError
 
@@ -232,8 +235,6 @@ def friction_coefficient(scene):
 
 def fe_upsetting(mu):
     """The FE run for this friction coefficient: stroke (m), force (N), final bulge radius (m)."""
-    import csv
-    from . import DATA
     path = os.path.join(DATA, f"fe_upsetting_mu{round(10 * mu):02d}.csv")
     if not os.path.exists(path):
         raise SceneError(f"no FE reference {path} for friction {mu:g}: make it with tools/taylor_fe "
