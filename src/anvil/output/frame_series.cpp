@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 namespace anvil::output {
 namespace fs = std::filesystem;
@@ -59,17 +60,19 @@ long frame_number(const std::string& name) {
 // frames only: a longer earlier run's last frames would otherwise pass for this one's.
 void remove_later_frames(const fs::path& folder, std::size_t kept) {
   std::error_code ec;
+  std::vector<fs::path> later;  // listed first, removed after: the listing sees no removal
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     const long number = frame_number(it->path().filename().string());
-    if (number < 0 || static_cast<std::size_t>(number) < kept) continue;
-    std::error_code rm;
-    fs::remove(it->path(), rm);
-    if (rm)
-      throw OutputError(fmt::format("cannot remove the earlier run's frame {}: {}; remove it or choose another --out",
-                                    it->path().string(), rm.message()));
+    if (number >= 0 && static_cast<std::size_t>(number) >= kept) later.push_back(it->path());
   }
   if (ec)
     throw OutputError(fmt::format("cannot list the output folder '{}': {}", folder.string(), ec.message()));
+  for (const fs::path& file : later) {
+    fs::remove(file, ec);
+    if (ec)
+      throw OutputError(fmt::format("cannot remove the earlier run's frame {}: {}; remove it or choose another --out",
+                                    file.string(), ec.message()));
+  }
 }
 
 }  // namespace
