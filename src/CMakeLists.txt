@@ -9,6 +9,12 @@ target_link_libraries(anvil_solver
   PUBLIC anvil::geometry Eigen3::Eigen fmt::fmt yaml-cpp OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 anvil_target_warnings(anvil_solver)
+# Same bits on every instruction set (isa.hpp, lanes.hpp): no multiply-add is fused unless the
+# source says so. sqrt without errno, so that the lanes' square roots are vector instructions
+# (a negative argument gives NaN either way). The eight-lane types never cross a call between
+# functions built for different instruction sets, so GCC's note on their ABI does not apply.
+target_compile_options(anvil_solver PUBLIC -ffp-contract=off -fno-math-errno
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 
 file(GLOB anvil_app_sources CONFIGURE_DEPENDS app/*.cpp)
 add_executable(anvil ${anvil_app_sources})

@@ -1,5 +1,7 @@
 #include "anvil/build_info.hpp"
 
+#include "anvil/isa.hpp"
+
 #include "anvil/geometry/versions.hpp"
 
 #include <Eigen/Core>
@@ -19,9 +21,10 @@ std::string build_info() {
       "  CGAL   {}\n"
       "  assimp {}\n"
       "  VTK    {}\n"
-      "  Eigen  {}.{}.{}\n",
+      "  Eigen  {}.{}.{}\n"
+      "  vector code: {}\n",
       ANVIL_VERSION, geo.cgal, geo.assimp, vtkVersion::GetVTKVersion(), EIGEN_WORLD_VERSION,
-      EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
+      EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION, isa_name(active_isa()));
 }
 
 }  // namespace anvil

@@ -10,7 +10,12 @@ namespace kernel_detail {
 
 constexpr double pi = 3.14159265358979323846;
 
-constexpr double positive(double x) { return x > 0.0 ? x : 0.0; }
+// For a double or a four-lane vector (lanes.hpp): the shapes below are written once for
+// both, so the pair loops' lanes compute the same bits as a scalar evaluation.
+template <class T>
+constexpr T positive(T x) {
+  return x > 0.0 ? x : T{};
+}
 
 template <int Dim>
 constexpr double inverse_power(double h) {
@@ -43,14 +48,16 @@ struct CubicSplineKernel {
 
   // W = sigma / h^d shape(q), dW/dr = sigma / h^(d+1) shape'(q): for a pair loop that
   // evaluates both with one division by h.
-  static constexpr double shape(double q) {
-    const double a = kernel_detail::positive(2.0 - q);
-    const double b = kernel_detail::positive(1.0 - q);
+  template <class T>
+  static constexpr T shape(T q) {
+    const T a = kernel_detail::positive<T>(2.0 - q);
+    const T b = kernel_detail::positive<T>(1.0 - q);
     return 0.25 * a * a * a - b * b * b;
   }
-  static constexpr double shape_derivative(double q) {
-    const double a = kernel_detail::positive(2.0 - q);
-    const double b = kernel_detail::positive(1.0 - q);
+  template <class T>
+  static constexpr T shape_derivative(T q) {
+    const T a = kernel_detail::positive<T>(2.0 - q);
+    const T b = kernel_detail::positive<T>(1.0 - q);
     return 3.0 * b * b - 0.75 * a * a;
   }
 };
@@ -73,14 +80,16 @@ struct WendlandC2Kernel {
     return sigma * kernel_detail::inverse_power<Dim>(h) / h * shape_derivative(r / h);
   }
 
-  static constexpr double shape(double q) {
-    const double t = kernel_detail::positive(1.0 - 0.5 * q);
-    const double t2 = t * t;
+  template <class T>
+  static constexpr T shape(T q) {
+    const T t = kernel_detail::positive<T>(1.0 - 0.5 * q);
+    const T t2 = t * t;
     return t2 * t2 * (1.0 + 2.0 * q);
   }
   // d/dq [(1 - q/2)^4 (1 + 2q)] simplifies to -5q (1 - q/2)^3.
-  static constexpr double shape_derivative(double q) {
-    const double t = kernel_detail::positive(1.0 - 0.5 * q);
+  template <class T>
+  static constexpr T shape_derivative(T q) {
+    const T t = kernel_detail::positive<T>(1.0 - 0.5 * q);
     return -5.0 * q * t * t * t;
   }
 };

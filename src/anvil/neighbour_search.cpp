@@ -1,6 +1,8 @@
 #include "anvil/neighbour_search.hpp"
 
+#include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/particles.hpp"
 
 #include <omp.h>
@@ -200,44 +202,57 @@ namespace {
 template <int Dim, class Kernel>
 void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<Dim>::Vec> x,
                  std::span<const double> h, double support) {
+  using namespace lanes;
   const std::size_t owned = nl.offset.size() - 1;
   nl.j.resize(nl.candidate.size());
   nl.w.resize(nl.candidate.size());
   nl.f.resize(nl.candidate.size());
   nl.w_self.resize(owned);
   nl.count.resize(owned);
-#pragma omp parallel for schedule(static) if (threaded(owned))
-  for (std::size_t i = 0; i < owned; ++i) {
+  const double* xs = x.data()->data();
+  for_each_particle(owned, [&](std::size_t i) ANVIL_INLINE {
     nl.w_self[i] = Kernel::value(0.0, h[i]);
-    const auto xi = x[i];
     const double hi = h[i];
     const double inv_hi = 1.0 / hi;
-    // Branch-free compaction: every candidate is written to the next free slot, which only
-    // advances for a pair within support (the test of a build without skin), so the kept
-    // pairs stay in candidate order. The slot never passes the candidate being read. W and
-    // dW/dr / r take one division by r (and one by h_ij where h_j differs from h_i).
+    // Four candidates at a time (lanes.hpp). Compaction: each lane is written to the next
+    // free slot, which only advances for a pair within support (the test of a build without
+    // skin), so the kept pairs stay in candidate order and the slot never passes the candidate
+    // being read. W and dW/dr / r take one division by r, and one by h_ij only in a block
+    // where some h_j differs from h_i (most pairs share h, one per body: 0.5 (h_i + h_i) is
+    // h_i exactly, so the division once per particle gives the same bits).
     std::size_t slot = nl.offset[i];
-    for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const std::uint32_t jj = nl.candidate[k];
-      const double hij = 0.5 * (hi + h[jj]);
-      const double radius = support * hij;
-      const double r2 = (xi - x[jj]).squaredNorm();
-      const double r = std::sqrt(r2);
-      // Most pairs share h (one per body): 0.5 (h_i + h_i) is h_i exactly, so the division
-      // once per particle gives the same bits as one per candidate.
-      const double inv_h = h[jj] == hi ? inv_hi : 1.0 / hij;
-      const double q = r * inv_h;
-      double scale = Kernel::sigma * inv_h;
+    const std::size_t end = nl.offset[i + 1];
+    for (std::size_t k = nl.offset[i]; k < end; k += width) {
+      const Block b = block(&nl.candidate[k], end - k, static_cast<std::uint32_t>(i));
+      const D4 hj = gather(h.data(), b.j);
+      const D4 hij = 0.5 * (hi + hj);
+      const D4 radius = support * hij;
+      D4 r2 = zero();
+      for (int d = 0; d < Dim; ++d) {
+        const D4 dx = x[i][d] - gather(xs, b.j, Dim, d);
+        r2 = d == 0 ? dx * dx : r2 + dx * dx;
+      }
+      const D4 r = lanes::sqrt(r2);
+      const M4 same_h = hj == hi;
+      const D4 inv_h = any(~same_h) ? select(same_h, splat(inv_hi), 1.0 / hij) : splat(inv_hi);
+      const D4 q = r * inv_h;
+      D4 scale = Kernel::sigma * inv_h;
       for (int d = 1; d < Dim; ++d) scale *= inv_h;
       // Coincident particles have no direction between them: no gradient.
-      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
-      nl.j[slot] = jj;
-      nl.w[slot] = scale * Kernel::shape(q);
-      nl.f[slot] = scale * inv_h * Kernel::shape_derivative(q) * inv_r;
-      slot += r2 < radius * radius;
+      const D4 inv_r = select(r > 0.0, 1.0 / r, zero());
+      const D4 w = scale * Kernel::shape(q);
+      const D4 f = scale * inv_h * Kernel::shape_derivative(q) * inv_r;
+      const M4 keep = b.valid & (r2 < radius * radius);
+      const int lanes_here = static_cast<int>(std::min<std::size_t>(width, end - k));
+      for (int l = 0; l < lanes_here; ++l) {
+        nl.j[slot] = b.j[l];
+        nl.w[slot] = w[l];
+        nl.f[slot] = f[l];
+        slot += static_cast<std::size_t>(keep[l] & 1);
+      }
     }
     nl.count[i] = static_cast<std::uint32_t>(slot - nl.offset[i]);
-  }
+  });
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "anvil/rk_correction.hpp"
 
+#include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
+#include "anvil/lanes.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -20,9 +22,8 @@ namespace {
 // M_0 = M's first column, so only two symmetric tensors are summed per pair:
 //     SW = sum_j V_j W_ij q_a q_b        (a <= b),
 //     SF = sum_j V_j f_ij q_a q_b q_c    (a <= b <= c, except a = b = c = 0).
-// Each is a plain array updated by one multiply-add per entry, so the pair loop can keep its
-// accumulators in registers (with SSE2 the compiler packs some of them in pairs); the full
-// matrices are rebuilt once per particle.
+// Each is a plain array updated by one multiply and one add per entry and pair, four pairs at
+// a time in vector lanes; the full matrices are rebuilt once per particle.
 template <int Dim>
 struct MomentLayout {
   static constexpr int n = Dim + 1;
@@ -75,36 +76,36 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
   std::vector<double> volume(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
 
-#pragma omp parallel for schedule(static) reduction(+ : fallbacks) if (threaded(p.owned))
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::uint32_t* js = nl.j.data();
+  for_each_particle(n, [&](std::size_t i) ANVIL_INLINE {
+    using namespace lanes;
     const double hi = p.h[i];
     const double inv_h = 1.0 / hi;
-    std::array<double, L::n2> sw{};
-    std::array<double, L::n3> sf{};
-    // Self term: q_ii = [1, 0], W(0), grad W(0) = 0.
-    sw[0] = volume[i] * nl.w_self[i];
-    // Two sweeps over the neighbours, each with about half the accumulators: with all 29 of
-    // the 3-D sums live at once the 16 SSE registers spill, and the spills (scalar stores
-    // reloaded as vectors) stall; the second sweep re-reads data already in L1.
-    auto sweep = [&]<int t0, int t1, bool with_sw>() __attribute__((always_inline)) {
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::size_t j = nl.j[k];
-        std::array<double, L::n> q;
-        q[0] = 1.0;
-        for (int d = 0; d < Dim; ++d) q[d + 1] = (p.x[i][d] - p.x[j][d]) * inv_h;
-        std::array<double, L::n2> qq;
-        for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
-        if constexpr (with_sw) {
-          const double Vw = volume[j] * nl.w[k];
-          for (int t = 0; t < L::n2; ++t) sw[t] += Vw * qq[t];
-        }
-        const double Vf = volume[j] * nl.f[k];
-        for (int t = t0; t < t1; ++t) sf[t] += Vf * (qq[layout.ab3[t]] * q[layout.c3[t]]);
-      }
-    };
-    constexpr int split = Dim == 2 ? L::n3 : L::n3 / 2;
-    sweep.template operator()<0, split, true>();
-    if constexpr (split < L::n3) sweep.template operator()<split, L::n3, false>();
+    // The sums in four lanes (lanes.hpp), the self term first in lane 0 (q_ii = [1, 0],
+    // W(0), grad W(0) = 0). In 3-D the 29 accumulators take 29 of AVX-512's 32 registers
+    // (with AVX2's 16 some spill, at about the same speed on the reference machine).
+    std::array<D4, L::n2> sw_lanes{};
+    std::array<D4, L::n3> sf_lanes{};
+    sw_lanes[0][0] = volume[i] * nl.w_self[i];
+    const std::size_t end = nl.end(i);
+    for (std::size_t k = nl.begin(i); k < end; k += width) {
+      const Block b = block(js + k, end - k, static_cast<std::uint32_t>(i));
+      std::array<D4, L::n> q;
+      q[0] = splat(1.0);
+      for (int d = 0; d < Dim; ++d)
+        q[d + 1] = (p.x[i][d] - gather(p.x.data()->data(), b.j, Dim, d)) * inv_h;
+      std::array<D4, L::n2> qq;
+      for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
+      const D4 vj = gather(volume.data(), b.j);
+      const D4 Vw = where(b.valid, vj * load(&nl.w[k], end - k));
+      const D4 Vf = where(b.valid, vj * load(&nl.f[k], end - k));
+      for (int t = 0; t < L::n2; ++t) sw_lanes[t] += Vw * qq[t];
+      for (int t = 0; t < L::n3; ++t) sf_lanes[t] += Vf * (qq[layout.ab3[t]] * q[layout.c3[t]]);
+    }
+    std::array<double, L::n2> sw;
+    std::array<double, L::n3> sf;
+    for (int t = 0; t < L::n2; ++t) sw[t] = fold(sw_lanes[t]);
+    for (int t = 0; t < L::n3; ++t) sf[t] = fold(sf_lanes[t]);
     M mom;
     std::array<M, Dim> dmom;
     for (int b = 0; b <= Dim; ++b)
@@ -130,12 +131,11 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
     const bool ill = !(lmin > 0.0) || !(lmax / lmin < max_condition);
     out.fallback[i] = ill;
     if (ill) {  // the plain kernel: C_i = 1
-      ++fallbacks;
       out.A[i] = 1.0;
       out.b[i].setZero();
       out.dA[i].setZero();
       out.db[i].setZero();
-      continue;
+      return;
     }
     const M inv = mom.inverse();
     const P c = inv.col(0);  // M^{-1} e_0 (M is symmetric)
@@ -146,7 +146,8 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       out.dA[i][k] = dc[0];
       out.db[i].col(k) = dc.template tail<Dim>() / hi;
     }
-  }
+  });
+  for (const char f : out.fallback) fallbacks += f != 0;
   out.fallbacks = fallbacks;
 }
 

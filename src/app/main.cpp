@@ -1,6 +1,7 @@
 // The `anvil` command line. Each subcommand is registered by its own file (see commands.hpp);
 // this file only lists them.
 #include "anvil/build_info.hpp"
+#include "anvil/isa.hpp"
 #include "commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace anvil::app {
 // One line per subcommand, in the order `anvil --help` lists them.
@@ -29,6 +31,13 @@ int main(int argc, char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
     ::setenv("OMP_WAIT_POLICY", "passive", 1);
     ::execv("/proc/self/exe", argv);
+  }
+  // The instruction set of the pair loops, chosen (or read from ANVIL_ISA) before any command.
+  try {
+    anvil::active_isa();
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "anvil: {}\n", e.what());
+    return anvil::app::exit_bad_input;
   }
   CLI::App app{"Anvil: SPH impact and forming against rigid tools of any shape", "anvil"};
   app.set_version_flag("--version", [] { return anvil::build_info(); },
