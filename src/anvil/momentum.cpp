@@ -1,3 +1,5 @@
+#include "anvil/isa.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/momentum.hpp"
 #include "anvil/passes.hpp"
 
@@ -31,20 +33,53 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
     sigma[i] = p.total_stress(i);
     volume[i] = p.m[i] / p.rho[i];
   }
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
+  const double* xs = p.x.data()->data();
+  const double* sig = sigma.data()->data();
+  const double* bs = rk.b.data()->data();
+  const double* dAs = rk.dA.data()->data();
+  const double* dbs = rk.db.data()->data();
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
+    using namespace lanes;
     const auto kernel_i = CorrectedKernel<Dim>{nl, rk}.row(i);
-    Vec acc = Vec::Zero();
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];  // j < owned: the coefficients exist for owned particles only
-      const Vec xij = p.x[i] - p.x[j];
+    // Four pairs at a time (lanes.hpp), each component of the sum in its lanes.
+    std::array<D4, Dim> acc{};
+    const std::size_t end = nl.end(i);
+    for (std::size_t k = nl.begin(i); k < end; k += width) {
+      // j < owned: the coefficients exist for owned particles only.
+      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      std::array<D4, Dim> xij, xji;
+      for (int d = 0; d < Dim; ++d) {
+        xij[d] = p.x[i][d] - gather(xs, bl.j, Dim, d);
+        xji[d] = -xij[d];
+      }
+      const D4 w = load(&nl.w[k], end - k), f = load(&nl.f[k], end - k);
+      const std::array<D4, Dim> gij = kernel_i.gradient(w, f, xij);
       // grad_j Wt_ji from j's coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji.
-      const Vec gij = kernel_i.gradient(k, xij);
-      const Vec gji = rk.gradient(j, nl.w[k], nl.f[k], (-xij).eval());
-      acc += volume[j] * (sigma[i] * gij - sigma[j] * gji);
+      D4 C = gather(rk.A.data(), bl.j);
+      for (int c = 0; c < Dim; ++c) C += gather(bs, bl.j, Dim, c) * xji[c];
+      const D4 Cf = C * f;
+      std::array<D4, Dim> gji;
+      for (int a = 0; a < Dim; ++a) {
+        D4 t = gather(dAs, bl.j, Dim, a) + gather(bs, bl.j, Dim, a);
+        for (int c = 0; c < Dim; ++c) t += gather(dbs, bl.j, Dim * Dim, a * Dim + c) * xji[c];
+        gji[a] = t * w + Cf * xji[a];
+      }
+      const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
+      for (int a = 0; a < Dim; ++a) {
+        // sigma (column-major): entry (a, b) at b * Dim + a.
+        D4 si = sigma[i](a, 0) * gij[0];
+        D4 sj = gather(sig, bl.j, Dim * Dim, a) * gji[0];
+        for (int b = 1; b < Dim; ++b) {
+          si += sigma[i](a, b) * gij[b];
+          sj += gather(sig, bl.j, Dim * Dim, b * Dim + a) * gji[b];
+        }
+        acc[a] += Vj * (si - sj);
+      }
     }
-    p.a[i] += acc / p.rho[i];  // V_i / m_i
-  }
+    Vec sum;
+    for (int a = 0; a < Dim; ++a) sum[a] = fold(acc[a]);
+    p.a[i] += sum / p.rho[i];  // V_i / m_i
+  });
 }
 
 template void momentum_consistent<2>(Particles<2>&, const NeighbourList<2>&,

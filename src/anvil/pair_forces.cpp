@@ -1,4 +1,6 @@
 #include "anvil/artificial_viscosity.hpp"
+#include "anvil/isa.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/energy_equation.hpp"
 #include "anvil/momentum.hpp"
 #include "anvil/passes.hpp"
@@ -17,7 +19,6 @@ namespace {
 template <int Dim, bool Momentum, bool Viscosity, bool Energy>
 void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& terms) {
   using Mat = typename Particles<Dim>::Mat;
-  using Vec = typename Particles<Dim>::Vec;
   // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
   // sigma/rho^2 for the energy equation, the compression share.
   std::vector<Mat> s, s_mean;
@@ -42,35 +43,78 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
       share[i] = compression_share(p.strain_rate[i], p.spin[i], p.c[i], p.h[i]);
   }
   const bool heat_to_de = terms.viscous_heating_to_energy;
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
-    Vec acc = Vec::Zero(), acc_viscous = Vec::Zero();
-    double heat = 0.0, work = 0.0;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      if constexpr (Momentum) acc += momentum_pair(p.m[j], s[i], s[j], nl.f[k], (p.x[i] - p.x[j]).eval());
-      if constexpr (Energy)
-        work += energy_pair_work(p.m[j], (p.v[i] - p.v[j]).eval(), s_mean[i], s_mean[j], nl.f[k],
-                                 (p.x[i] - p.x[j]).eval());
+  const double* xs = p.x.data()->data();
+  const double* vs = p.v.data()->data();
+  const double* ss = Momentum ? s.data()->data() : nullptr;
+  const double* sms = Energy ? s_mean.data()->data() : nullptr;
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
+    using namespace lanes;
+    // Four pairs at a time (lanes.hpp); each part's sums in their own lanes.
+    std::array<D4, Dim> acc{}, acc_viscous{};
+    D4 heat = zero(), work = zero();
+    const std::size_t end = nl.end(i);
+    for (std::size_t k = nl.begin(i); k < end; k += width) {
+      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      std::array<D4, Dim> xij, vij;
+      for (int d = 0; d < Dim; ++d) {
+        xij[d] = p.x[i][d] - gather(xs, bl.j, Dim, d);
+        vij[d] = p.v[i][d] - gather(vs, bl.j, Dim, d);
+      }
+      const D4 f = load(&nl.f[k], end - k);  // +0 past the list's end: no term there
+      const D4 mj = gather(p.m.data(), bl.j);
+      std::array<D4, Dim> grad;
+      for (int d = 0; d < Dim; ++d) grad[d] = f * xij[d];
+      if constexpr (Momentum) {
+        // m_j (s_i + s_j) grad_i W_ij (momentum.hpp), s column-major.
+        for (int a = 0; a < Dim; ++a) {
+          D4 t = (mj * (s[i](a, 0) + gather(ss, bl.j, Dim * Dim, a))) * grad[0];
+          for (int c = 1; c < Dim; ++c)
+            t += (mj * (s[i](a, c) + gather(ss, bl.j, Dim * Dim, c * Dim + a))) * grad[c];
+          acc[a] += t;
+        }
+      }
+      if constexpr (Energy) {
+        // m_j f_ij v_ij . (sm_i + sm_j) x_ij (energy_equation.hpp).
+        D4 dot = zero();
+        for (int a = 0; a < Dim; ++a) {
+          D4 t = (s_mean[i](a, 0) + gather(sms, bl.j, Dim * Dim, a)) * xij[0];
+          for (int c = 1; c < Dim; ++c) t += (s_mean[i](a, c) + gather(sms, bl.j, Dim * Dim, c * Dim + a)) * xij[c];
+          dot = a == 0 ? vij[0] * t : dot + vij[a] * t;
+        }
+        work += mj * f * dot;
+      }
       if constexpr (Viscosity) {
-        const Vec xij = p.x[i] - p.x[j];
-        const Vec vij = p.v[i] - p.v[j];
-        double pi = 0.0;
-        if (!viscosity_pi(*av, xij, vij, p.h[i], p.h[j], p.c[i], p.c[j], p.rho[i], p.rho[j], pi)) continue;
-        if (switched) pi *= 0.5 * (share[i] + share[j]);
-        const Vec grad = nl.f[k] * xij;
-        acc_viscous -= p.m[j] * pi * grad;
-        heat += p.m[j] * pi * vij.dot(grad);
+        // Pi_ij of the approaching pairs (artificial_viscosity.hpp), zero for the others.
+        D4 vx = vij[0] * xij[0], r2 = xij[0] * xij[0];
+        for (int d = 1; d < Dim; ++d) {
+          vx += vij[d] * xij[d];
+          r2 += xij[d] * xij[d];
+        }
+        const M4 approaching = bl.valid & (vx < 0.0);
+        if (any(approaching)) {
+          const D4 h = 0.5 * (p.h[i] + gather(p.h.data(), bl.j));
+          const D4 mu = h * vx / (r2 + av->eta_squared * h * h);
+          D4 pi = (-av->alpha * (0.5 * (p.c[i] + gather(p.c.data(), bl.j))) * mu + av->beta * mu * mu) /
+                  (0.5 * (p.rho[i] + gather(p.rho.data(), bl.j)));
+          if (switched) pi *= 0.5 * (share[i] + gather(share.data(), bl.j));
+          pi = where(approaching, pi);
+          D4 vg = vij[0] * grad[0];
+          for (int d = 1; d < Dim; ++d) vg += vij[d] * grad[d];
+          for (int d = 0; d < Dim; ++d) acc_viscous[d] -= mj * pi * grad[d];
+          heat += mj * pi * vg;
+        }
       }
     }
-    if constexpr (Momentum) p.a[i] += acc;
+    if constexpr (Momentum)
+      for (int d = 0; d < Dim; ++d) p.a[i][d] += fold(acc[d]);
     if constexpr (Viscosity) {
-      (*terms.viscous_heating)[i] = 0.5 * heat;
-      p.a[i] += acc_viscous;
-      if (heat_to_de) p.de[i] += 0.5 * heat;
+      const double h = 0.5 * fold(heat);
+      (*terms.viscous_heating)[i] = h;
+      for (int d = 0; d < Dim; ++d) p.a[i][d] += fold(acc_viscous[d]);
+      if (heat_to_de) p.de[i] += h;
     }
-    if constexpr (Energy) p.de[i] -= 0.5 * work;
-  }
+    if constexpr (Energy) p.de[i] -= 0.5 * fold(work);
+  });
 }
 
 template <int Dim, bool Momentum, bool Viscosity>

@@ -13,9 +13,11 @@
 // The two kernel policies below let a pass be written once and compiled for either the
 // plain or the corrected kernel; the choice is made once when the step is built.
 
+#include "anvil/lanes.hpp"
 #include "anvil/neighbour_search.hpp"
 #include "anvil/particles.hpp"
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -36,6 +38,24 @@ inline Eigen::Matrix<double, Dim, 1> corrected_gradient(
   Eigen::Matrix<double, Dim, 1> g;
   for (int a = 0; a < Dim; ++a) {
     double t = dA[a] + b[a];
+    for (int c = 0; c < Dim; ++c) t += db(c, a) * xij[c];
+    g[a] = t * w + Cf * xij[a];
+  }
+  return g;
+}
+
+// The same, four pairs at a time (lanes.hpp), each lane's arithmetic that of the scalar form.
+template <int Dim>
+ANVIL_LANE std::array<lanes::D4, Dim> corrected_gradient_lanes(
+    double A, const Eigen::Matrix<double, Dim, 1>& b, const Eigen::Matrix<double, Dim, 1>& dA,
+    const Eigen::Matrix<double, Dim, Dim>& db, lanes::D4 w, lanes::D4 f,
+    const std::array<lanes::D4, Dim>& xij) {
+  lanes::D4 C = lanes::splat(A);
+  for (int c = 0; c < Dim; ++c) C += b[c] * xij[c];
+  const lanes::D4 Cf = C * f;
+  std::array<lanes::D4, Dim> g;
+  for (int a = 0; a < Dim; ++a) {
+    lanes::D4 t = lanes::splat(dA[a] + b[a]);
     for (int c = 0; c < Dim; ++c) t += db(c, a) * xij[c];
     g[a] = t * w + Cf * xij[a];
   }
@@ -81,6 +101,13 @@ struct PlainKernel {
   struct Row {
     const NeighbourList<Dim>& nl;
     Vec gradient(std::size_t k, const Vec& xij) const { return nl.f[k] * xij; }
+    // Four pairs: their W and dW/dr/r and x_i - x_j per component.
+    ANVIL_LANE std::array<lanes::D4, Dim> gradient(lanes::D4 /*w*/, lanes::D4 f,
+                                                   const std::array<lanes::D4, Dim>& xij) const {
+      std::array<lanes::D4, Dim> g;
+      for (int a = 0; a < Dim; ++a) g[a] = f * xij[a];
+      return g;
+    }
   };
   Row row(std::size_t /*i*/) const { return {nl}; }
 };
@@ -105,6 +132,10 @@ struct CorrectedKernel {
     Eigen::Matrix<double, Dim, Dim> db;
     Vec gradient(std::size_t k, const Vec& xij) const {
       return corrected_gradient<Dim>(A, b, dA, db, nl.w[k], nl.f[k], xij);
+    }
+    ANVIL_LANE std::array<lanes::D4, Dim> gradient(lanes::D4 w, lanes::D4 f,
+                                                   const std::array<lanes::D4, Dim>& xij) const {
+      return corrected_gradient_lanes<Dim>(A, b, dA, db, w, f, xij);
     }
   };
   Row row(std::size_t i) const { return {nl, rk.A[i], rk.b[i], rk.dA[i], rk.db[i]}; }

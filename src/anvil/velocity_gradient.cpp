@@ -1,3 +1,5 @@
+#include "anvil/isa.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/passes.hpp"
 
 #include <vector>
@@ -12,29 +14,34 @@ namespace anvil {
 template <int Dim, class K>
 void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
   using Mat = typename Particles<Dim>::Mat;
-  using Vec = typename Particles<Dim>::Vec;
   const auto& nl = kernel.nl;
   std::vector<double> volume(p.size());  // V_j once per particle, not once per pair
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
+    using namespace lanes;
     const auto kernel_i = kernel.row(i);
-    // Plain arrays, entry by entry: Eigen's outer-product update here spilled half-vectors to
-    // the stack and reloaded them whole (a store-forwarding stall; this loop was 1.4x slower
-    // in 3-D with it).
-    double L[Dim][Dim] = {};
-    double drho = 0.0;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      const auto xij = (p.x[i] - p.x[j]).eval();
-      const Vec g = kernel_i.gradient(k, xij);
+    // Four pairs at a time (lanes.hpp), each sum in its lanes.
+    D4 L_lanes[Dim][Dim] = {};
+    D4 drho_lanes = zero();
+    const std::size_t end = nl.end(i);
+    for (std::size_t k = nl.begin(i); k < end; k += width) {
+      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      std::array<D4, Dim> xij;
+      for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - gather(p.x.data()->data(), bl.j, Dim, d);
+      const std::array<D4, Dim> g = kernel_i.gradient(load(&nl.w[k], end - k), load(&nl.f[k], end - k), xij);
+      const D4 mj = where(bl.valid, gather(p.m.data(), bl.j));
+      const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
       for (int a = 0; a < Dim; ++a) {
-        const double vji = p.v[j][a] - p.v[i][a];
-        drho -= p.m[j] * (vji * g[a]);
-        for (int b = 0; b < Dim; ++b) L[a][b] += volume[j] * vji * g[b];
+        const D4 vji = gather(p.v.data()->data(), bl.j, Dim, a) - p.v[i][a];
+        drho_lanes -= mj * (vji * g[a]);
+        for (int b = 0; b < Dim; ++b) L_lanes[a][b] += Vj * vji * g[b];
       }
     }
+    double L[Dim][Dim];
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) L[a][b] = fold(L_lanes[a][b]);
+    const double drho = fold(drho_lanes);
     p.drho[i] = drho;
     Mat& Li = p.L[i];
     for (int a = 0; a < Dim; ++a)
@@ -42,7 +49,7 @@ void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
     const Mat3 L3 = embed<Dim>(Li);
     p.strain_rate[i] = 0.5 * (L3 + L3.transpose());
     p.spin[i] = 0.5 * (L3 - L3.transpose());
-  }
+  });
 }
 
 template void velocity_gradient_and_continuity<2, PlainKernel<2>>(Particles<2>&, const PlainKernel<2>&);

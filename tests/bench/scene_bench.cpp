@@ -1,12 +1,14 @@
 // Particle-steps per second of the paper's full physics (Mie-Gruneisen, J2, viscosity,
 // kernel correction, boundary detection, penalty contact) on a mesh target
-// (meshes/flat_anvil.stl), in 2-D and 3-D, for a given particle count and thread count, and
-// the share of the step each stage takes. tools/bench runs it and writes
+// (meshes/flat_anvil.stl), in 2-D and 3-D, and of the two schemes the speed targets are
+// stated for (the Taylor bars' 3-D scheme; a 2-D bar at 50 neighbours), for a given particle
+// count and thread count, and the share of the step each stage takes. tools/bench runs it and writes
 // tests/bench/results.md; it asserts nothing about time.
 //
 //   scene_bench [--benchmark_filter=...] [--anvil_sizes=10000,100000] [--anvil_threads=1,2]
 //   scene_bench --anvil_memory=DIM,N   # peak memory per particle: build, one step, print
 //                                      # (one case per process: the peak is the process's)
+//   scene_bench --anvil_memory=DIM,N,1 # the same with the Taylor bars' scheme
 //   scene_bench --anvil_case=FILE      # a scene file run to its end: each stage's share
 #include "anvil/scene/scene.hpp"
 #include "anvil/solver.hpp"
@@ -26,6 +28,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -37,7 +40,27 @@ namespace {
 // (With the layer a full spacing above, the block would meet the anvil only after about 65
 // steps: the benchmark steps would never reach contact.) 2-D: 100 x 100 mm;
 // 3-D: a 60 mm cube; the spacing gives `n`.
-std::string scene_text(int dim, double n) {
+// The schemes the speed targets are stated for, each as a block hitting a rigid face at
+// 100 m/s, its bottom layer 0.51 spacings above it (see above):
+//  - paper: the paper's full physics on meshes/flat_anvil.stl (Mie-Gruneisen, J2, energy,
+//    viscosity, kernel correction, boundary detection, contact), h = 1.5 spacing;
+//  - taylor (3-D): the Taylor bars' scheme (cases/validation/taylor_copper_190.yaml): Johnson-Cook
+//    copper with heating, the consistent corrected force, the viscosity's compression switch,
+//    boundary detection, contact on a plane; h = 1.5 spacing, about 113 neighbours;
+//  - bar (2-D): Wendland C2 at h = 2 spacings (about 50 neighbours), Mie-Gruneisen, J2,
+//    viscosity, XSPH, energy, contact on a plane, no kernel correction.
+enum class Scheme { paper, taylor, bar };
+
+const char* scheme_name(Scheme s) {
+  switch (s) {
+    case Scheme::paper: return "FullPhysics";
+    case Scheme::taylor: return "TaylorScheme";
+    case Scheme::bar: return "Bar50";
+  }
+  return "?";
+}
+
+std::string scene_text(int dim, double n, Scheme scheme = Scheme::paper) {
   const double side = dim == 2 ? 100.0 : 60.0;
   const double dx = side / std::pow(n, 1.0 / dim);
   const double y0 = 0.01 * dx;  // the box's face; particle centres half a spacing inside
@@ -47,6 +70,55 @@ std::string scene_text(int dim, double n) {
                : fmt::format("{{type: box, min: [{}, {}, {}], max: [{}, {}, {}]}}", -side / 2, y0,
                              -side / 2, side / 2, y0 + side, side / 2);
   const std::string velocity = dim == 2 ? "[0, -100]" : "[0, -100, 0]";
+  const std::string plane = dim == 2 ? "{type: plane, point: [0, 0], normal: [0, 1]}"
+                                     : "{type: plane, point: [0, 0, 0], normal: [0, 1, 0]}";
+  if (scheme == Scheme::taylor)
+    return fmt::format(R"(
+dimension: {}
+units: mm
+time: {{end: 1.0}}
+output: {{interval: 1.0}}
+materials:
+  copper:
+    density: 8930
+    shear_modulus: 47.7e9
+    eos: {{type: mie_gruneisen, c0: 3940, s: 1.489, gamma0: 2.02}}
+    strength: {{type: johnson_cook, A: 90.0e6, B: 292.0e6, n: 0.31, C: 0.025, m: 1.09,
+               reference_strain_rate: 1.0, melt_temperature: 1356, room_temperature: 298}}
+    specific_heat: 383
+    initial_temperature: 298
+bodies:
+  block: {{material: copper, shape: {}, spacing: {}, h_over_spacing: 1.5, velocity: {}}}
+targets:
+  anvil: {{shape: {}}}
+effects:
+  energy: true
+  heating: true
+  viscosity: {{switch: compression}}
+  correction: {{momentum: consistent}}
+  boundary: {{threshold: 0.85}}
+  contact: true
+)",
+                       dim, shape, dx, velocity, plane);
+  if (scheme == Scheme::bar)
+    return fmt::format(R"(
+dimension: {}
+units: mm
+time: {{end: 1.0}}
+output: {{interval: 1.0}}
+materials:
+  steel:
+    density: 7850
+    shear_modulus: 77.0e9
+    eos: {{type: mie_gruneisen, c0: 4580, s: 1.49, gamma0: 2.02}}
+    strength: {{type: perfectly_plastic, yield_stress: 600.0e6}}
+bodies:
+  block: {{material: steel, shape: {}, spacing: {}, h_over_spacing: 2.0, velocity: {}}}
+targets:
+  anvil: {{shape: {}}}
+effects: {{kernel: wendland_c2, energy: true, viscosity: true, xsph: true, contact: true}}
+)",
+                       dim, shape, dx, velocity, plane);
   return fmt::format(R"(
 dimension: {}
 units: mm
@@ -67,10 +139,10 @@ effects: {{energy: true, viscosity: true, correction: true, boundary: true, cont
                      dim, shape, dx, velocity, ANVIL_SOURCE_DIR);
 }
 
-std::unique_ptr<anvil::Solver> make_solver(int dim, double n) {
+std::unique_ptr<anvil::Solver> make_solver(int dim, double n, Scheme scheme = Scheme::paper) {
   const auto path = std::filesystem::temp_directory_path() /
                     fmt::format("anvil_scene_bench_{}.yaml", ::getpid());
-  std::ofstream(path) << scene_text(dim, n);
+  std::ofstream(path) << scene_text(dim, n, scheme);
   const anvil::scene::Scene scene = anvil::scene::load_scene(path);
   std::filesystem::remove(path);
   return anvil::Solver::create(scene.config);
@@ -85,9 +157,9 @@ double peak_rss_bytes() {
 // Peak resident memory of building the solver and one step, per particle: everything the
 // process holds (particles, neighbour lists, correction coefficients, the target's tree),
 // less what it held before the scene was read.
-int memory(int dim, double n) {
+int memory(int dim, double n, Scheme scheme) {
   const double before = peak_rss_bytes();
-  const auto solver = make_solver(dim, n);
+  const auto solver = make_solver(dim, n, scheme);
   solver->step();
   const double peak = peak_rss_bytes();
   const auto particles = static_cast<double>(solver->particle_count());
@@ -99,10 +171,10 @@ int memory(int dim, double n) {
     parts += fmt::format("\"{}\": {:.0f}, ", part, static_cast<double>(bytes) / particles);
     counted += static_cast<double>(bytes);
   }
-  fmt::print("{{\"dimension\": {}, \"particles\": {}, \"bytes_per_particle\": {:.0f}, "
+  fmt::print("{{\"scheme\": \"{}\", \"dimension\": {}, \"particles\": {}, \"bytes_per_particle\": {:.0f}, "
              "\"process_peak_bytes\": {:.0f}, "
              "\"held_between_steps\": {{{}\"rest of the peak\": {:.0f}}}}}\n",
-             dim, particles, (peak - before) / particles, peak,
+             scheme_name(scheme), dim, particles, (peak - before) / particles, peak,
              parts, (peak - before - counted) / particles);
   return 0;
 }
@@ -127,10 +199,10 @@ int whole_case(const std::string& file) {
   return 0;
 }
 
-void run(benchmark::State& state, int dim, double n, int threads) {
+void run(benchmark::State& state, int dim, double n, int threads, Scheme scheme) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
-  const auto solver = make_solver(dim, n);
+  const auto solver = make_solver(dim, n, scheme);
   solver->step();  // first touch of every buffer
   solver->step();  // into contact
   solver->time_stages(true);
@@ -179,16 +251,21 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a)
     if (std::string(argv[a]).rfind("--anvil_case=", 0) == 0) return whole_case(argv[a] + 13);
   const auto mem = list_flag(argc, argv, "--anvil_memory", {});
-  if (mem.size() == 2) return memory(static_cast<int>(mem[0]), static_cast<double>(mem[1]));
+  if (mem.size() == 2 || mem.size() == 3)
+    return memory(static_cast<int>(mem[0]), static_cast<double>(mem[1]),
+                  mem.size() == 3 && mem[2] == 1 ? Scheme::taylor : Scheme::paper);
   const auto sizes = list_flag(argc, argv, "--anvil_sizes", {10000, 100000});
   const auto threads = list_flag(argc, argv, "--anvil_threads", {1, 2});
-  for (const int dim : {2, 3})
+  const std::pair<Scheme, int> cases[] = {
+      {Scheme::paper, 2}, {Scheme::paper, 3}, {Scheme::bar, 2}, {Scheme::taylor, 3}};
+  for (const auto& [scheme, dim] : cases)
     for (const long n : sizes)
       for (const long t : threads) {
         // About 3e5 particle-steps per case (at least 3 steps), so a case takes seconds.
         const auto steps = std::max<long>(3, 300000 / n);
-        benchmark::RegisterBenchmark(fmt::format("FullPhysics/{}D/n:{}/threads:{}", dim, n, t).c_str(),
-                                     [dim, n, t](benchmark::State& s) { run(s, dim, double(n), int(t)); })
+        benchmark::RegisterBenchmark(
+            fmt::format("{}/{}D/n:{}/threads:{}", scheme_name(scheme), dim, n, t).c_str(),
+            [dim, n, t, scheme](benchmark::State& s) { run(s, dim, double(n), int(t), scheme); })
             ->Iterations(steps)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime()
