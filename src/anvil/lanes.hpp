@@ -17,8 +17,10 @@
 // Everything here is always inlined: these types are never passed between functions compiled
 // for different instruction sets.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace anvil::lanes {
 
@@ -79,6 +81,45 @@ ANVIL_LANE D4 gather(const double* values, U4 j, int stride = 1, int component =
   D4 r;
   for (int l = 0; l < width; ++l) r[l] = values[static_cast<std::size_t>(j[l]) * stride + component];
   return r;
+}
+
+using D2 = double __attribute__((vector_size(16)));
+
+// The first N entries of each lane's row values[j[l] * stride, ...), one vector per entry: a
+// field of fixed-size Eigen vectors or matrices (stride = their size, entries in Eigen's
+// column-major order) at the four neighbours. Read as whole rows (four- and two-double loads,
+// transposed by shuffles) instead of entry by entry: the same values with a third of the load
+// and insert instructions. Reads nothing past a row's N entries.
+template <int N>
+ANVIL_LANE std::array<D4, N> gather_rows(const double* values, U4 j, int stride) {
+  std::array<D4, N> out;
+  const double* row[width];
+  for (int l = 0; l < width; ++l) row[l] = values + static_cast<std::size_t>(j[l]) * stride;
+  int c = 0;
+  for (; c + 4 <= N; c += 4) {
+    D4 r[width];
+    for (int l = 0; l < width; ++l) std::memcpy(&r[l], row[l] + c, sizeof(D4));
+    const D4 t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6);
+    const D4 t1 = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
+    const D4 t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6);
+    const D4 t3 = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+    out[c] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    out[c + 1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    out[c + 2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    out[c + 3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+  }
+  if constexpr (N % 4 >= 2) {
+    D2 r[width];
+    for (int l = 0; l < width; ++l) std::memcpy(&r[l], row[l] + c, sizeof(D2));
+    const D4 c01 = __builtin_shufflevector(r[0], r[1], 0, 1, 2, 3);
+    const D4 c23 = __builtin_shufflevector(r[2], r[3], 0, 1, 2, 3);
+    out[c] = __builtin_shufflevector(c01, c23, 0, 2, 4, 6);
+    out[c + 1] = __builtin_shufflevector(c01, c23, 1, 3, 5, 7);
+    c += 2;
+  }
+  if constexpr (N % 2 == 1)
+    for (int l = 0; l < width; ++l) out[c][l] = row[l][c];
+  return out;
 }
 
 }  // namespace anvil::lanes

@@ -47,31 +47,35 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
     for (std::size_t k = nl.begin(i); k < end; k += width) {
       // j < owned: the coefficients exist for owned particles only.
       const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      const auto xj = gather_rows<Dim>(xs, bl.j, Dim);
       std::array<D4, Dim> xij, xji;
       for (int d = 0; d < Dim; ++d) {
-        xij[d] = p.x[i][d] - gather(xs, bl.j, Dim, d);
+        xij[d] = p.x[i][d] - xj[d];
         xji[d] = -xij[d];
       }
       const D4 w = load(&nl.w[k], end - k), f = load(&nl.f[k], end - k);
       const std::array<D4, Dim> gij = kernel_i.gradient(w, f, xij);
       // grad_j Wt_ji from j's coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji.
+      const auto bj = gather_rows<Dim>(bs, bl.j, Dim);
+      const auto dAj = gather_rows<Dim>(dAs, bl.j, Dim);
+      const auto dbj = gather_rows<Dim * Dim>(dbs, bl.j, Dim * Dim);  // db(c, a) at a * Dim + c
       D4 C = gather(rk.A.data(), bl.j);
-      for (int c = 0; c < Dim; ++c) C += gather(bs, bl.j, Dim, c) * xji[c];
+      for (int c = 0; c < Dim; ++c) C += bj[c] * xji[c];
       const D4 Cf = C * f;
       std::array<D4, Dim> gji;
       for (int a = 0; a < Dim; ++a) {
-        D4 t = gather(dAs, bl.j, Dim, a) + gather(bs, bl.j, Dim, a);
-        for (int c = 0; c < Dim; ++c) t += gather(dbs, bl.j, Dim * Dim, a * Dim + c) * xji[c];
+        D4 t = dAj[a] + bj[a];
+        for (int c = 0; c < Dim; ++c) t += dbj[a * Dim + c] * xji[c];
         gji[a] = t * w + Cf * xji[a];
       }
       const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
+      const auto sj_rows = gather_rows<Dim * Dim>(sig, bl.j, Dim * Dim);  // (a, b) at b * Dim + a
       for (int a = 0; a < Dim; ++a) {
-        // sigma (column-major): entry (a, b) at b * Dim + a.
         D4 si = sigma[i](a, 0) * gij[0];
-        D4 sj = gather(sig, bl.j, Dim * Dim, a) * gji[0];
+        D4 sj = sj_rows[a] * gji[0];
         for (int b = 1; b < Dim; ++b) {
           si += sigma[i](a, b) * gij[b];
-          sj += gather(sig, bl.j, Dim * Dim, b * Dim + a) * gji[b];
+          sj += sj_rows[b * Dim + a] * gji[b];
         }
         acc[a] += Vj * (si - sj);
       }

@@ -227,9 +227,10 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
       const D4 hj = gather(h.data(), b.j);
       const D4 hij = 0.5 * (hi + hj);
       const D4 radius = support * hij;
+      const auto xj = gather_rows<Dim>(xs, b.j, Dim);
       D4 r2 = zero();
       for (int d = 0; d < Dim; ++d) {
-        const D4 dx = x[i][d] - gather(xs, b.j, Dim, d);
+        const D4 dx = x[i][d] - xj[d];
         r2 = d == 0 ? dx * dx : r2 + dx * dx;
       }
       const D4 r = lanes::sqrt(r2);

@@ -55,10 +55,12 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
     const std::size_t end = nl.end(i);
     for (std::size_t k = nl.begin(i); k < end; k += width) {
       const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      const auto xj = gather_rows<Dim>(xs, bl.j, Dim);
+      const auto vj = gather_rows<Dim>(vs, bl.j, Dim);
       std::array<D4, Dim> xij, vij;
       for (int d = 0; d < Dim; ++d) {
-        xij[d] = p.x[i][d] - gather(xs, bl.j, Dim, d);
-        vij[d] = p.v[i][d] - gather(vs, bl.j, Dim, d);
+        xij[d] = p.x[i][d] - xj[d];
+        vij[d] = p.v[i][d] - vj[d];
       }
       const D4 f = load(&nl.f[k], end - k);  // +0 past the list's end: no term there
       const D4 mj = gather(p.m.data(), bl.j);
@@ -66,19 +68,20 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
       for (int d = 0; d < Dim; ++d) grad[d] = f * xij[d];
       if constexpr (Momentum) {
         // m_j (s_i + s_j) grad_i W_ij (momentum.hpp), s column-major.
+        const auto sj = gather_rows<Dim * Dim>(ss, bl.j, Dim * Dim);
         for (int a = 0; a < Dim; ++a) {
-          D4 t = (mj * (s[i](a, 0) + gather(ss, bl.j, Dim * Dim, a))) * grad[0];
-          for (int c = 1; c < Dim; ++c)
-            t += (mj * (s[i](a, c) + gather(ss, bl.j, Dim * Dim, c * Dim + a))) * grad[c];
+          D4 t = (mj * (s[i](a, 0) + sj[a])) * grad[0];
+          for (int c = 1; c < Dim; ++c) t += (mj * (s[i](a, c) + sj[c * Dim + a])) * grad[c];
           acc[a] += t;
         }
       }
       if constexpr (Energy) {
         // m_j f_ij v_ij . (sm_i + sm_j) x_ij (energy_equation.hpp).
+        const auto smj = gather_rows<Dim * Dim>(sms, bl.j, Dim * Dim);
         D4 dot = zero();
         for (int a = 0; a < Dim; ++a) {
-          D4 t = (s_mean[i](a, 0) + gather(sms, bl.j, Dim * Dim, a)) * xij[0];
-          for (int c = 1; c < Dim; ++c) t += (s_mean[i](a, c) + gather(sms, bl.j, Dim * Dim, c * Dim + a)) * xij[c];
+          D4 t = (s_mean[i](a, 0) + smj[a]) * xij[0];
+          for (int c = 1; c < Dim; ++c) t += (s_mean[i](a, c) + smj[c * Dim + a]) * xij[c];
           dot = a == 0 ? vij[0] * t : dot + vij[a] * t;
         }
         work += mj * f * dot;

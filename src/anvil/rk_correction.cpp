@@ -92,8 +92,8 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       const Block b = block(js + k, end - k, static_cast<std::uint32_t>(i));
       std::array<D4, L::n> q;
       q[0] = splat(1.0);
-      for (int d = 0; d < Dim; ++d)
-        q[d + 1] = (p.x[i][d] - gather(p.x.data()->data(), b.j, Dim, d)) * inv_h;
+      const auto xj = gather_rows<Dim>(p.x.data()->data(), b.j, Dim);
+      for (int d = 0; d < Dim; ++d) q[d + 1] = (p.x[i][d] - xj[d]) * inv_h;
       std::array<D4, L::n2> qq;
       for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
       const D4 vj = gather(volume.data(), b.j);

@@ -27,13 +27,15 @@ void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
     const std::size_t end = nl.end(i);
     for (std::size_t k = nl.begin(i); k < end; k += width) {
       const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      const auto xj = gather_rows<Dim>(p.x.data()->data(), bl.j, Dim);
+      const auto vj = gather_rows<Dim>(p.v.data()->data(), bl.j, Dim);
       std::array<D4, Dim> xij;
-      for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - gather(p.x.data()->data(), bl.j, Dim, d);
+      for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - xj[d];
       const std::array<D4, Dim> g = kernel_i.gradient(load(&nl.w[k], end - k), load(&nl.f[k], end - k), xij);
       const D4 mj = where(bl.valid, gather(p.m.data(), bl.j));
       const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
       for (int a = 0; a < Dim; ++a) {
-        const D4 vji = gather(p.v.data()->data(), bl.j, Dim, a) - p.v[i][a];
+        const D4 vji = vj[a] - p.v[i][a];
         drho_lanes -= mj * (vji * g[a]);
         for (int b = 0; b < Dim; ++b) L_lanes[a][b] += Vj * vji * g[b];
       }
