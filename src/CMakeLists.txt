@@ -14,7 +14,7 @@ anvil_target_warnings(anvil_solver)
 # (a negative argument gives NaN either way). The eight-lane types never cross a call between
 # functions built for different instruction sets, so GCC's note on their ABI does not apply.
 target_compile_options(anvil_solver PUBLIC -ffp-contract=off -fno-math-errno
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
+  -Wno-psabi)
 
 file(GLOB anvil_app_sources CONFIGURE_DEPENDS app/*.cpp)
 add_executable(anvil ${anvil_app_sources})

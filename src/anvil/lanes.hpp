@@ -60,6 +60,11 @@ struct Block {
 };
 ANVIL_LANE Block block(const std::uint32_t* list, std::size_t remaining, std::uint32_t self) {
   Block b;
+  if (remaining >= width) {  // all but a list's last block: one load
+    std::memcpy(&b.j, list, sizeof b.j);
+    b.valid = M4{} - 1;
+    return b;
+  }
   for (int l = 0; l < width; ++l) {
     const bool in = static_cast<std::size_t>(l) < remaining;
     b.j[l] = in ? list[l] : self;
@@ -71,6 +76,10 @@ ANVIL_LANE Block block(const std::uint32_t* list, std::size_t remaining, std::ui
 // a[0..4), the lanes from `remaining` on +0 (a per-pair array of a list, read at its end).
 ANVIL_LANE D4 load(const double* a, std::size_t remaining) {
   D4 r;
+  if (remaining >= width) {
+    std::memcpy(&r, a, sizeof r);
+    return r;
+  }
   for (int l = 0; l < width; ++l) r[l] = static_cast<std::size_t>(l) < remaining ? a[l] : 0.0;
   return r;
 }

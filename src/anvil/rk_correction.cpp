@@ -94,12 +94,17 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       q[0] = splat(1.0);
       const auto xj = gather_rows<Dim>(p.x.data()->data(), b.j, Dim);
       for (int d = 0; d < Dim; ++d) q[d + 1] = (p.x[i][d] - xj[d]) * inv_h;
+      // Unrolled, so that the layout's indices are constants and the accumulators stay in
+      // registers (a loop reading the index tables kept them on the stack: 1.5x slower).
       std::array<D4, L::n2> qq;
+#pragma GCC unroll 32
       for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
       const D4 vj = gather(volume.data(), b.j);
       const D4 Vw = where(b.valid, vj * load(&nl.w[k], end - k));
       const D4 Vf = where(b.valid, vj * load(&nl.f[k], end - k));
+#pragma GCC unroll 32
       for (int t = 0; t < L::n2; ++t) sw_lanes[t] += Vw * qq[t];
+#pragma GCC unroll 32
       for (int t = 0; t < L::n3; ++t) sf_lanes[t] += Vf * (qq[layout.ab3[t]] * q[layout.c3[t]]);
     }
     std::array<double, L::n2> sw;
