@@ -210,6 +210,9 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
   nl.w_self.resize(owned);
   nl.count.resize(owned);
   const double* xs = x.data()->data();
+  // One smoothing length for all (one body, or bodies alike): no h_j to read per pair.
+  const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
+  const bool uniform_h = h.empty() || *h_min == *h_max;
   for_each_particle(owned, [&](std::size_t i) ANVIL_INLINE {
     nl.w_self[i] = Kernel::value(0.0, h[i]);
     const double hi = h[i];
@@ -219,14 +222,12 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
     // skin), so the kept pairs stay in candidate order and the slot never passes the candidate
     // being read. W and dW/dr / r take one division by r, and one by h_ij only in a block
     // where some h_j differs from h_i (most pairs share h, one per body: 0.5 (h_i + h_i) is
-    // h_i exactly, so the division once per particle gives the same bits).
+    // h_i exactly, so the division once per particle gives the same bits, as does the
+    // support radius of h_i for all when every particle has the same h).
     std::size_t slot = nl.offset[i];
     const std::size_t end = nl.offset[i + 1];
     for (std::size_t k = nl.offset[i]; k < end; k += width) {
       const Block b = block(&nl.candidate[k], end - k, static_cast<std::uint32_t>(i));
-      const D4 hj = gather(h.data(), b.j);
-      const D4 hij = 0.5 * (hi + hj);
-      const D4 radius = support * hij;
       const auto xj = gather_rows<Dim>(xs, b.j, Dim);
       D4 r2 = zero();
       for (int d = 0; d < Dim; ++d) {
@@ -234,8 +235,14 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
         r2 = d == 0 ? dx * dx : r2 + dx * dx;
       }
       const D4 r = lanes::sqrt(r2);
-      const M4 same_h = hj == hi;
-      const D4 inv_h = any(~same_h) ? select(same_h, splat(inv_hi), 1.0 / hij) : splat(inv_hi);
+      D4 inv_h = splat(inv_hi), radius = splat(support * hi);
+      if (!uniform_h) {
+        const D4 hj = gather(h.data(), b.j);
+        const D4 hij = 0.5 * (hi + hj);
+        radius = support * hij;
+        const M4 same_h = hj == hi;
+        if (any(~same_h)) inv_h = select(same_h, inv_h, 1.0 / hij);
+      }
       const D4 q = r * inv_h;
       D4 scale = Kernel::sigma * inv_h;
       for (int d = 1; d < Dim; ++d) scale *= inv_h;

@@ -123,17 +123,28 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
         dmom[k](k + 1, a) += mom(0, a) * inv_h;
         dmom[k](a, k + 1) += mom(0, a) * inv_h;
       }
-    // The condition number from the eigenvalues. For the 3x3 of 2-D, Eigen's closed form
-    // costs a third of the iterative solve; its absolute error is of order 1e-15 lmax, so the
-    // ratio is good to about 1e-15 x the condition (1e-7 at the default limit, 1e8): the
-    // fallback decision can differ from the iterative one only within that of the limit.
-    Eigen::SelfAdjointEigenSolver<M> eig;
-    if constexpr (Dim == 2)
-      eig.computeDirect(mom, Eigen::EigenvaluesOnly);
-    else
-      eig.compute(mom, Eigen::EigenvaluesOnly);
-    const double lmin = eig.eigenvalues()[0], lmax = eig.eigenvalues()[Dim];
-    const bool ill = !(lmin > 0.0) || !(lmax / lmin < max_condition);
+    // The condition number lmax / lmin against the limit. M is a sum of V_j W_ij q q^T with
+    // W >= 0, so symmetric positive semi-definite, and the Frobenius norms bound it:
+    // lmax <= |M|_F and 1 / lmin <= |M^-1|_F, so |M|_F |M^-1|_F < limit proves the particle
+    // well-conditioned without the eigenvalues (the bound is at most Dim + 1 times the
+    // condition, so this settles all but the particles within a factor Dim + 1 of the limit,
+    // and a singular M gives inf or NaN here). Only the rest take the eigenvalue solve, whose
+    // decision is then the one made for every particle before. For the 3x3 of 2-D, Eigen's
+    // closed form costs a third of the iterative solve; its absolute error is of order
+    // 1e-15 lmax, so the ratio is good to about 1e-15 x the condition (1e-7 at the default
+    // limit, 1e8): the fallback decision can differ from the iterative one only within that of
+    // the limit.
+    const M inv = mom.inverse();
+    bool ill = false;
+    if (!(mom.norm() * inv.norm() < max_condition)) {
+      Eigen::SelfAdjointEigenSolver<M> eig;
+      if constexpr (Dim == 2)
+        eig.computeDirect(mom, Eigen::EigenvaluesOnly);
+      else
+        eig.compute(mom, Eigen::EigenvaluesOnly);
+      const double lmin = eig.eigenvalues()[0], lmax = eig.eigenvalues()[Dim];
+      ill = !(lmin > 0.0) || !(lmax / lmin < max_condition);
+    }
     out.fallback[i] = ill;
     if (ill) {  // the plain kernel: C_i = 1
       out.A[i] = 1.0;
@@ -142,7 +153,6 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
       out.db[i].setZero();
       return;
     }
-    const M inv = mom.inverse();
     const P c = inv.col(0);  // M^{-1} e_0 (M is symmetric)
     out.A[i] = c[0];
     out.b[i] = c.template tail<Dim>() / hi;

@@ -3,9 +3,13 @@
 #include "anvil/rk_correction.hpp"
 #include "support.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 #include <random>
 
 namespace anvil {
@@ -182,6 +186,58 @@ void coefficients_match_oracle(double dx) {
 
 TEST(RkCorrection, CoefficientsMatchBruteForceSums2D) { coefficients_match_oracle<2>(1.0 / 25); }
 TEST(RkCorrection, CoefficientsMatchBruteForceSums3D) { coefficients_match_oracle<3>(1.0 / 10); }
+
+// The fallback decision is the eigenvalue ratio lmax / lmin of M against the limit, for every
+// particle: the pass settles most particles by the bound |M|_F |M^-1|_F (at most Dim + 1
+// times the ratio) and takes the eigenvalues only near the limit. With the limit just above
+// and just below a particle's own ratio (a factor 1 +- 1e-6, far wider than the 1e-13 by which
+// the pass's sum order moves the ratio) that particle must flip, and every other must be
+// decided as its oracle ratio says.
+template <int Dim>
+void fallback_follows_the_ratio() {
+  using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
+  using P = Eigen::Matrix<double, Dim + 1, 1>;
+  auto c = make_cloud<Dim>(Dim == 2 ? 1.0 / 25 : 1.0 / 10, 0.2);
+  std::vector<double> ratio(c.p.owned);
+  for (std::size_t i = 0; i < c.p.owned; ++i) {
+    const double h = c.p.h[i];
+    M mom = c.p.m[i] / c.p.rho[i] * c.nl.w_self[i] * (P::Unit(0) * P::Unit(0).transpose());
+    for (std::size_t n = c.nl.begin(i); n < c.nl.end(i); ++n) {
+      const std::size_t j = c.nl.j[n];
+      P q;
+      q << 1.0, (c.p.x[i] - c.p.x[j]) / h;
+      mom += c.p.m[j] / c.p.rho[j] * c.nl.w[n] * q * q.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<M> eig(mom, Eigen::EigenvaluesOnly);
+    ratio[i] = eig.eigenvalues()[Dim] / eig.eigenvalues()[0];
+  }
+  // The particle of the worst ratio (a corner) and one of the median (the interior).
+  std::vector<std::size_t> order(c.p.owned);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return ratio[a] < ratio[b]; });
+  for (const std::size_t probe : {order.back(), order[order.size() / 2]}) {
+    for (const double factor : {1 + 1e-6, 1 - 1e-6}) {
+      const double limit = ratio[probe] * factor;
+      CorrectionCoefficients<Dim> rk;
+      compute_kernel_correction(c.p, c.nl, limit, rk);
+      std::size_t expected = 0;
+      for (std::size_t i = 0; i < c.p.owned; ++i) {
+        const bool ill = !(ratio[i] < limit);
+        expected += ill;
+        if (std::abs(ratio[i] / limit - 1) > 1e-9) {
+          EXPECT_EQ(rk.fallback[i] != 0, ill) << "particle " << i << ", ratio " << ratio[i] << ", limit " << limit;
+        }
+      }
+      EXPECT_EQ(rk.fallback[probe] != 0, factor < 1) << "ratio " << ratio[probe];
+      EXPECT_EQ(rk.fallbacks, expected);
+    }
+  }
+  std::printf("%d-D: ratios %.3g (median) to %.3g (worst)\n", Dim, ratio[order[order.size() / 2]],
+              ratio[order.back()]);
+}
+
+TEST(RkCorrection, TheFallbackFollowsTheEigenvalueRatioAtTheLimit2D) { fallback_follows_the_ratio<2>(); }
+TEST(RkCorrection, TheFallbackFollowsTheEigenvalueRatioAtTheLimit3D) { fallback_follows_the_ratio<3>(); }
 
 // Too few neighbours to fix a linear field: the moment matrix is singular, the particle
 // falls back to the plain kernel, and the fallback is counted.
