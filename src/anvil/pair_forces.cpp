@@ -5,6 +5,7 @@
 #include "anvil/momentum.hpp"
 #include "anvil/passes.hpp"
 
+#include <array>
 #include <vector>
 
 namespace anvil {
@@ -42,6 +43,14 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
     for (std::size_t i = 0; i < p.size(); ++i)
       share[i] = compression_share(p.strain_rate[i], p.spin[i], p.c[i], p.h[i]);
   }
+  // The viscosity's per-particle scalars side by side (m, h, c, rho), so that a lane reads a
+  // neighbour's four with one load.
+  std::vector<std::array<double, 4>> scalars;
+  if constexpr (Viscosity) {
+    scalars.resize(p.size());
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+    for (std::size_t i = 0; i < p.size(); ++i) scalars[i] = {p.m[i], p.h[i], p.c[i], p.rho[i]};
+  }
   const bool heat_to_de = terms.viscous_heating_to_energy;
   const double* xs = p.x.data()->data();
   const double* vs = p.v.data()->data();
@@ -63,7 +72,12 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         vij[d] = p.v[i][d] - vj[d];
       }
       const D4 f = load(&nl.f[k], end - k);  // +0 past the list's end: no term there
-      const D4 mj = gather(p.m.data(), bl.j);
+      std::array<D4, 4> sj4;  // m, h, c, rho of the neighbours (with the viscosity)
+      if constexpr (Viscosity)
+        sj4 = gather_rows<4>(scalars.data()->data(), bl.j, 4);
+      else
+        sj4[0] = gather(p.m.data(), bl.j);
+      const D4 mj = sj4[0];
       std::array<D4, Dim> grad;
       for (int d = 0; d < Dim; ++d) grad[d] = f * xij[d];
       if constexpr (Momentum) {
@@ -95,10 +109,9 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         }
         const M4 approaching = bl.valid & (vx < 0.0);
         if (any(approaching)) {
-          const D4 h = 0.5 * (p.h[i] + gather(p.h.data(), bl.j));
+          const D4 h = 0.5 * (p.h[i] + sj4[1]);
           const D4 mu = h * vx / (r2 + av->eta_squared * h * h);
-          D4 pi = (-av->alpha * (0.5 * (p.c[i] + gather(p.c.data(), bl.j))) * mu + av->beta * mu * mu) /
-                  (0.5 * (p.rho[i] + gather(p.rho.data(), bl.j)));
+          D4 pi = (-av->alpha * (0.5 * (p.c[i] + sj4[2])) * mu + av->beta * mu * mu) / (0.5 * (p.rho[i] + sj4[3]));
           if (switched) pi *= 0.5 * (share[i] + gather(share.data(), bl.j));
           pi = where(approaching, pi);
           D4 vg = vij[0] * grad[0];
