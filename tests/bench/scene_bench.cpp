@@ -72,71 +72,47 @@ std::string scene_text(int dim, double n, Scheme scheme = Scheme::paper) {
   const std::string velocity = dim == 2 ? "[0, -100]" : "[0, -100, 0]";
   const std::string plane = dim == 2 ? "{type: plane, point: [0, 0], normal: [0, 1]}"
                                      : "{type: plane, point: [0, 0, 0], normal: [0, 1, 0]}";
+  const std::string header =
+      fmt::format("dimension: {}\nunits: mm\ntime: {{end: 1.0}}\noutput: {{interval: 1.0}}\n", dim);
+  // The block: its material and, where given, its h / spacing (else the default, 1.5).
+  const auto block = [&](const char* material, const char* h_over_spacing) {
+    return fmt::format("bodies:\n  block: {{material: {}, shape: {}, spacing: {}, {}velocity: {}}}\n",
+                       material, shape, dx, h_over_spacing, velocity);
+  };
+  const std::string steel = R"(materials:
+  steel:
+    density: 7850
+    shear_modulus: 77.0e9
+    eos: {type: mie_gruneisen, c0: 4580, s: 1.49, gamma0: 2.02}
+    strength: {type: perfectly_plastic, yield_stress: 600.0e6}
+)";
   if (scheme == Scheme::taylor)
-    return fmt::format(R"(
-dimension: {}
-units: mm
-time: {{end: 1.0}}
-output: {{interval: 1.0}}
-materials:
+    return header + R"(materials:
   copper:
     density: 8930
     shear_modulus: 47.7e9
-    eos: {{type: mie_gruneisen, c0: 3940, s: 1.489, gamma0: 2.02}}
-    strength: {{type: johnson_cook, A: 90.0e6, B: 292.0e6, n: 0.31, C: 0.025, m: 1.09,
-               reference_strain_rate: 1.0, melt_temperature: 1356, room_temperature: 298}}
+    eos: {type: mie_gruneisen, c0: 3940, s: 1.489, gamma0: 2.02}
+    strength: {type: johnson_cook, A: 90.0e6, B: 292.0e6, n: 0.31, C: 0.025, m: 1.09,
+               reference_strain_rate: 1.0, melt_temperature: 1356, room_temperature: 298}
     specific_heat: 383
     initial_temperature: 298
-bodies:
-  block: {{material: copper, shape: {}, spacing: {}, h_over_spacing: 1.5, velocity: {}}}
-targets:
-  anvil: {{shape: {}}}
-effects:
+)" + block("copper", "h_over_spacing: 1.5, ") +
+           fmt::format("targets:\n  anvil: {{shape: {}}}\n", plane) + R"(effects:
   energy: true
   heating: true
-  viscosity: {{switch: compression}}
-  correction: {{momentum: consistent}}
-  boundary: {{threshold: 0.85}}
+  viscosity: {switch: compression}
+  correction: {momentum: consistent}
+  boundary: {threshold: 0.85}
   contact: true
-)",
-                       dim, shape, dx, velocity, plane);
+)";
   if (scheme == Scheme::bar)
-    return fmt::format(R"(
-dimension: {}
-units: mm
-time: {{end: 1.0}}
-output: {{interval: 1.0}}
-materials:
-  steel:
-    density: 7850
-    shear_modulus: 77.0e9
-    eos: {{type: mie_gruneisen, c0: 4580, s: 1.49, gamma0: 2.02}}
-    strength: {{type: perfectly_plastic, yield_stress: 600.0e6}}
-bodies:
-  block: {{material: steel, shape: {}, spacing: {}, h_over_spacing: 2.0, velocity: {}}}
-targets:
-  anvil: {{shape: {}}}
-effects: {{kernel: wendland_c2, energy: true, viscosity: true, xsph: true, contact: true}}
-)",
-                       dim, shape, dx, velocity, plane);
-  return fmt::format(R"(
-dimension: {}
-units: mm
-time: {{end: 1.0}}
-output: {{interval: 1.0}}
-materials:
-  steel:
-    density: 7850
-    shear_modulus: 77.0e9
-    eos: {{type: mie_gruneisen, c0: 4580, s: 1.49, gamma0: 2.02}}
-    strength: {{type: perfectly_plastic, yield_stress: 600.0e6}}
-bodies:
-  block: {{material: steel, shape: {}, spacing: {}, velocity: {}}}
-targets:
-  anvil: {{shape: {{type: mesh, file: {}/meshes/flat_anvil.stl, units: mm}}}}
-effects: {{energy: true, viscosity: true, correction: true, boundary: true, contact: true}}
-)",
-                     dim, shape, dx, velocity, ANVIL_SOURCE_DIR);
+    return header + steel + block("steel", "h_over_spacing: 2.0, ") +
+           fmt::format("targets:\n  anvil: {{shape: {}}}\n", plane) +
+           "effects: {kernel: wendland_c2, energy: true, viscosity: true, xsph: true, contact: true}\n";
+  return header + steel + block("steel", "") +
+         fmt::format("targets:\n  anvil: {{shape: {{type: mesh, file: {}/meshes/flat_anvil.stl, units: mm}}}}\n",
+                     ANVIL_SOURCE_DIR) +
+         "effects: {energy: true, viscosity: true, correction: true, boundary: true, contact: true}\n";
 }
 
 std::unique_ptr<anvil::Solver> make_solver(int dim, double n, Scheme scheme = Scheme::paper) {
