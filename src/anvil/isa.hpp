@@ -15,6 +15,8 @@
 
 #include "anvil/particles.hpp"
 
+#include <omp.h>
+
 #include <cstddef>
 #include <string_view>
 
@@ -51,6 +53,11 @@ void loop_generic(std::size_t n, const F& f) {
 #pragma omp parallel for schedule(static) if (threaded(n))
   for (std::size_t i = 0; i < n; ++i) f(i);
 }
+template <class F>
+void team_generic(int threads, bool parallel, const F& f) {
+#pragma omp parallel num_threads(threads) if (parallel)
+  f(omp_get_thread_num(), omp_get_num_threads());
+}
 #if ANVIL_ISA_VARIANTS
 template <class F>
 ANVIL_TARGET_AVX2 void loop_avx2(std::size_t n, const F& f) {
@@ -61,6 +68,16 @@ template <class F>
 ANVIL_TARGET_AVX512 void loop_avx512(std::size_t n, const F& f) {
 #pragma omp parallel for schedule(static) if (threaded(n))
   for (std::size_t i = 0; i < n; ++i) f(i);
+}
+template <class F>
+ANVIL_TARGET_AVX2 void team_avx2(int threads, bool parallel, const F& f) {
+#pragma omp parallel num_threads(threads) if (parallel)
+  f(omp_get_thread_num(), omp_get_num_threads());
+}
+template <class F>
+ANVIL_TARGET_AVX512 void team_avx512(int threads, bool parallel, const F& f) {
+#pragma omp parallel num_threads(threads) if (parallel)
+  f(omp_get_thread_num(), omp_get_num_threads());
 }
 #endif
 
@@ -80,6 +97,21 @@ void for_each_particle(std::size_t n, const F& f) {
   }
 #endif
   isa_detail::loop_generic(n, f);
+}
+
+// Runs f(thread, threads) once on each thread of a team of `threads` (one thread unless
+// `parallel`), compiled for the active instruction set: for passes that split their work in
+// blocks of their own.
+template <class F>
+void for_each_thread(int threads, bool parallel, const F& f) {
+#if ANVIL_ISA_VARIANTS
+  switch (active_isa()) {
+    case Isa::avx512: return isa_detail::team_avx512(threads, parallel, f);
+    case Isa::avx2: return isa_detail::team_avx2(threads, parallel, f);
+    case Isa::generic: break;
+  }
+#endif
+  isa_detail::team_generic(threads, parallel, f);
 }
 
 }  // namespace anvil

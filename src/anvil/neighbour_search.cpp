@@ -115,22 +115,25 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   const int threads = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
   std::vector<std::size_t> block_begin(static_cast<std::size_t>(threads) + 1, owned);
-#pragma omp parallel num_threads(threads) if (threaded(owned))
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+  const double* xs = sorted_x_.data()->data();
+  for_each_thread(threads, threaded(owned), [&](int thread, int team) ANVIL_INLINE {
+    using namespace lanes;
+    const auto t = static_cast<std::size_t>(thread);
+    const auto nt = static_cast<std::size_t>(team);
     const std::size_t b = owned * t / nt, e = owned * (t + 1) / nt;
     block_begin[t] = b;
     auto& buf = buffers[t];
+    std::vector<std::uint32_t> scratch(256);  // one particle's candidates (3-D)
+    std::size_t found = 0;
     for (std::size_t i = b; i < e; ++i) {
       const auto ci = coords(g, x[i]);
-      const Vec xi = x[i];
       const double hi = h[i];
       std::array<std::size_t, Dim> c{};
       const std::size_t before = buf.size();
+      found = 0;
       // Visit the 3^Dim cells around ci, row by row: the (up to) three cells of a row along
       // the first axis are consecutive in cell order, so their particles are one range of
-      // sorted_, visited in the same order as cell by cell.
+      // sorted_, visited in the same order as cell by cell, four at a time (lanes.hpp).
       const std::size_t first = ci[0] > 0 ? ci[0] - 1 : 0;
       const std::size_t last = std::min(ci[0] + 1, g.dims[0] - 1);
       int rows = 1;
@@ -151,15 +154,41 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
         c[0] = first;
         const std::size_t k_first = linear(g, c);
         const std::size_t k_end = k_first + (last - first) + 1;
-        for (std::uint32_t q = cell_start_[k_first]; q < cell_start_[k_end]; ++q) {
-          const double radius = support * (0.5 * (hi + sorted_h_[q])) + skin;
-          if ((xi - sorted_x_[q]).squaredNorm() < radius * radius && sorted_[q] != i)
-            buf.push_back(sorted_[q]);
+        const std::uint32_t q_end = cell_start_[k_end];
+        for (std::uint32_t q = cell_start_[k_first]; q < q_end; q += width) {
+          U4 idx;  // the positions in cell order; past the row's end, its first again
+          for (int l = 0; l < width; ++l) idx[l] = q + static_cast<std::uint32_t>(l) < q_end ? q + l : q;
+          const auto xq = gather_rows<Dim>(xs, idx, Dim);
+          const D4 radius = support * (0.5 * (hi + gather(sorted_h_.data(), idx))) + skin;
+          D4 r2 = zero();
+          for (int d = 0; d < Dim; ++d) {
+            const D4 dx = x[i][d] - xq[d];
+            r2 = d == 0 ? dx * dx : r2 + dx * dx;
+          }
+          const M4 near = r2 < radius * radius;
+          const int lanes_here = static_cast<int>(std::min<std::uint32_t>(width, q_end - q));
+          if constexpr (Dim == 3) {
+            // Branch-free in 3-D, where about one scanned particle in seven is a candidate
+            // and a branch per lane mispredicts (1.7x faster, neighbour_bench BM_Build<3>):
+            // every lane is written, the end only advances for a candidate. In 2-D, where
+            // about one in three is, the branch is the faster (18 against 25 ms, BM_Build<2>).
+            if (found + width > scratch.size()) scratch.resize(2 * scratch.size() + width);
+            for (int l = 0; l < lanes_here; ++l) {
+              const std::uint32_t jq = sorted_[q + l];
+              scratch[found] = jq;
+              found += static_cast<std::size_t>((near[l] & 1) & (jq != i));
+            }
+          } else {
+            for (int l = 0; l < lanes_here; ++l)
+              if (near[l] && sorted_[q + l] != i) buf.push_back(sorted_[q + l]);
+          }
         }
       }
+      if constexpr (Dim == 3)
+        buf.insert(buf.end(), scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(found));
       offset[i + 1] = buf.size() - before;
     }
-  }
+  });
   for (std::size_t i = 0; i < owned; ++i) offset[i + 1] += offset[i];
   candidate.resize(offset[owned]);
   j.resize(offset[owned]);
