@@ -5,7 +5,8 @@
 // each lane an IEEE operation, so with contraction off (-ffp-contract=off) a loop written with
 // them gives the same bits on every instruction set (isa.hpp). Four lanes, not eight: on this
 // project's reference machine (AMD Zen 4, whose AVX-512 units are 256 bits wide) eight lanes
-// ran no faster with AVX-512 and 1.4x slower with AVX2, whose 16 registers then spill.
+// are no faster with AVX-512, and with AVX2, whose 16 registers then spill, slower than one
+// neighbour at a time (docs/performance.md).
 //
 // Sums over a particle's neighbours are kept per lane: lane l adds the neighbours
 // k = l, l + 4, l + 8, ... of the list in order, and fold() adds the four partial sums by a

@@ -128,8 +128,8 @@ void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>
     // lmax <= |M|_F and 1 / lmin <= |M^-1|_F, so |M|_F |M^-1|_F < limit proves the particle
     // well-conditioned without the eigenvalues (the bound is at most Dim + 1 times the
     // condition, so this settles all but the particles within a factor Dim + 1 of the limit,
-    // and a singular M gives inf or NaN here). Only the rest take the eigenvalue solve, whose
-    // decision is then the one made for every particle before. For the 3x3 of 2-D, Eigen's
+    // and a singular M gives inf or NaN here). Only the rest take the eigenvalue solve, so
+    // every decision is the eigenvalue test's. For the 3x3 of 2-D, Eigen's
     // closed form costs a third of the iterative solve; its absolute error is of order
     // 1e-15 lmax, so the ratio is good to about 1e-15 x the condition (1e-7 at the default
     // limit, 1e8): the fallback decision can differ from the iterative one only within that of
