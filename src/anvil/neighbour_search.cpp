@@ -17,12 +17,16 @@ namespace anvil {
 
 namespace {
 
+// The cell of p in the window: its coordinates in the whole grid (the same on every process)
+// less the window's first cell.
 template <class Grid, class Vec>
 auto coords(const Grid& g, const Vec& p) {
   constexpr int Dim = static_cast<int>(Vec::RowsAtCompileTime);
   std::array<std::size_t, Dim> c{};
-  for (int d = 0; d < Dim; ++d)
-    c[d] = std::min(g.dims[d] - 1, static_cast<std::size_t>((p[d] - g.lo[d]) / g.cell));
+  for (int d = 0; d < Dim; ++d) {
+    const double at = std::max(0.0, (p[d] - g.lo[d]) / g.cell);
+    c[d] = std::min(g.all[d] - 1, static_cast<std::size_t>(at)) - g.first[d];
+  }
   return c;
 }
 
@@ -36,38 +40,62 @@ std::size_t linear(const Grid& g, const std::array<std::size_t, Dim>& c) {
 }  // namespace
 
 template <int Dim>
+typename NeighbourList<Dim>::Extent NeighbourList<Dim>::extent_of(std::span<const Vec> x,
+                                                                  std::span<const double> h) {
+  Extent e;
+  e.count = x.size();
+  if (x.empty()) return e;
+  e.lo = x[0];
+  e.hi = x[0];
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    e.lo = e.lo.cwiseMin(x[i]);
+    e.hi = e.hi.cwiseMax(x[i]);
+    e.h_max = std::max(e.h_max, h[i]);
+  }
+  return e;
+}
+
+template <int Dim>
 typename NeighbourList<Dim>::Grid NeighbourList<Dim>::bin(std::span<const Vec> x,
                                                           std::span<const double> h,
-                                                          double support, double skin) {
+                                                          double support, double skin,
+                                                          const Ordering& ordering) {
   const std::size_t n = x.size();
   if (n > std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("neighbour list: more than 2^32 particles");
+  const Extent local = extent_of(x, h);
+  const Extent& all = ordering.extent ? *ordering.extent : local;
   Grid g;
-  Vec lo = x[0], hi = x[0];
-  double h_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(x[i]);
-    hi = hi.cwiseMax(x[i]);
-    h_max = std::max(h_max, h[i]);
-  }
-  g.lo = lo;
+  g.lo = all.lo;
   // The cell edge is the largest interaction radius, so all neighbours of a particle lie in
   // the 3^Dim cells around its own. Bodies far apart would make the grid huge: widen the cells
   // until there are at most a few per particle (correct, only slower).
-  g.cell = support * h_max + skin;
+  g.cell = support * all.h_max + skin;
   for (;;) {
     double total = 1.0;
     for (int d = 0; d < Dim; ++d) {
-      g.dims[d] = static_cast<std::size_t>(std::floor((hi[d] - lo[d]) / g.cell)) + 1;
-      total *= static_cast<double>(g.dims[d]);
+      g.all[d] = static_cast<std::size_t>(std::floor((all.hi[d] - all.lo[d]) / g.cell)) + 1;
+      total *= static_cast<double>(g.all[d]);
     }
-    if (total <= 4.0 * static_cast<double>(n) + 64.0) break;
+    if (total <= 4.0 * static_cast<double>(all.count) + 64.0) break;
     g.cell *= 2.0;
+  }
+  // The window: the cells from the one of the particles' lowest corner to their highest's.
+  for (int d = 0; d < Dim; ++d) {
+    g.dims[d] = g.all[d];
+    g.first[d] = 0;
+  }
+  if (ordering.extent) {
+    const auto lo = coords(g, local.lo), hi = coords(g, local.hi);
+    for (int d = 0; d < Dim; ++d) {
+      g.first[d] = lo[d];
+      g.dims[d] = hi[d] - lo[d] + 1;
+    }
   }
   g.cells = 1;
   for (int d = 0; d < Dim; ++d) g.cells *= g.dims[d];
 
-  // Counting sort of the particles into cells.
+  // Counting sort of the particles into cells, then each cell's particles by their key.
   cell_of_.resize(n);
   cell_start_.assign(g.cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,21 +108,30 @@ typename NeighbourList<Dim>::Grid NeighbourList<Dim>::bin(std::span<const Vec> x
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
+  if (!ordering.key.empty()) {
+    const std::span<const int> key = ordering.key;
+#pragma omp parallel for schedule(static) if (threaded(n))
+    for (std::size_t k = 0; k < g.cells; ++k)
+      std::sort(sorted_.begin() + cell_start_[k], sorted_.begin() + cell_start_[k + 1],
+                [key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  }
   return g;
 }
 
 template <int Dim>
 std::vector<std::uint32_t> NeighbourList<Dim>::cell_order(std::span<const Vec> x,
                                                           std::span<const double> h,
-                                                          double support, double skin) {
+                                                          double support, double skin,
+                                                          const Ordering& ordering) {
   if (x.empty()) return {};
-  bin(x, h, support, skin);
+  bin(x, h, support, skin, ordering);
   return sorted_;
 }
 
 template <int Dim>
 void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h,
-                               std::size_t owned, double support, double skin) {
+                               std::size_t owned, double support, double skin,
+                               const Ordering& ordering) {
   const std::size_t n = x.size();
   support_ = support;
   offset.assign(owned + 1, 0);
@@ -102,7 +139,7 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   count.assign(owned, 0);
   j.clear();
   if (n == 0) return;
-  const Grid g = bin(x, h, support, skin);
+  const Grid g = bin(x, h, support, skin, ordering);
   sorted_x_.resize(n);
   sorted_h_.resize(n);
   for (std::size_t q = 0; q < n; ++q) {

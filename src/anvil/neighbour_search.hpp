@@ -17,8 +17,9 @@
 // other passes, e.g. the corrected gradients) are indexed by slot and have pairs() entries,
 // some unused between one particle's last pair and the next one's first.
 //
-// The list is a function of the positions and smoothing lengths passed to build(), their
-// order and the skin, and of nothing else (not of the thread count). A restart that must
+// The list is a function of the positions and smoothing lengths passed to build(), the
+// ordering (the keys, or without them the particles' order) and the skin, and of nothing
+// else (not of the thread count). A restart that must
 // continue bit for bit therefore restores every particle array, in the stored order (the
 // solver keeps the positions at the last build in Particles::x_at_build and the original
 // particle ids in Particles::id), plus the solver's count of builds since the last
@@ -57,26 +58,51 @@ struct NeighbourList {
   std::size_t slot_bytes() const;
   std::size_t other_bytes() const;
 
+  // The extent of the particles the grid is laid over: their bounding box, largest h and
+  // count. Processes that each hold part of a scene pass the extent of all of them, so that
+  // every one lays the same grid (its cells' coordinates and edge), each over the part of it
+  // its particles occupy.
+  struct Extent {
+    Vec lo = Vec::Zero(), hi = Vec::Zero();
+    double h_max = 0;
+    std::size_t count = 0;
+  };
+  // What fixes the order of each particle's candidates. They come cell by cell, the cells
+  // of a row along the first axis in order, the rows in a fixed order around the particle's
+  // own cell; within a cell by `key` (the particles' global ids; empty: by index). With the
+  // ids and one extent for all processes, a particle's list is the same sequence whichever
+  // process holds it, in whatever storage order: the sums over it then have the same bits.
+  struct Ordering {
+    std::span<const int> key;
+    const Extent* extent = nullptr;  // null: the extent of the particles given
+  };
+  static Extent extent_of(std::span<const Vec> x, std::span<const double> h);
+
   // Rebuilds the candidates of the first `owned` particles against all of `x`. `support` is
   // in units of h (2 for both kernels), `skin` a length.
   void build(std::span<const Vec> x, std::span<const double> h, std::size_t owned,
-             double support, double skin = 0.0);
+             double support, double skin = 0.0, const Ordering& ordering = {});
   // Keeps the candidates within support at the positions x and fills w and f with the
   // chosen kernel (dispatched once, outside the pair loop).
   void evaluate_kernel(std::span<const Vec> x, std::span<const double> h, KernelType kernel);
   // The particles in cell order (cells of the edge build() would use, x fastest), each
-  // cell's particles in index order: what the solver reorders the particles by.
+  // cell's particles in the order's key: what the solver reorders the particles by.
   std::vector<std::uint32_t> cell_order(std::span<const Vec> x, std::span<const double> h,
-                                        double support, double skin);
+                                        double support, double skin, const Ordering& ordering = {});
 
  private:
+  // The cells over the extent, of which these particles occupy the window of `dims` cells
+  // from `first`: a cell's coordinates are those of the whole grid minus `first`.
   struct Grid {
     Vec lo;
     double cell = 0;
-    std::size_t dims[Dim] = {};
-    std::size_t cells = 0;
+    std::size_t all[Dim] = {};    // the whole grid's cells along each axis
+    std::size_t first[Dim] = {};  // the window's first cell
+    std::size_t dims[Dim] = {};   // the window's cells along each axis
+    std::size_t cells = 0;        // in the window
   };
-  Grid bin(std::span<const Vec> x, std::span<const double> h, double support, double skin);
+  Grid bin(std::span<const Vec> x, std::span<const double> h, double support, double skin,
+           const Ordering& ordering);
   // Cell list scratch, kept to avoid reallocating every build.
   std::vector<std::uint32_t> cell_start_, sorted_;
   std::vector<std::size_t> cell_of_;

@@ -312,7 +312,7 @@ class SphSolver final : public Solver {
   // The list from the positions at the last build: a restart that restores the particle
   // arrays and builds_since_reorder_ calls this to continue with the identical list.
   void rebuild_neighbours() {
-    nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin());
+    nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id});
     ++builds_since_reorder_;
   }
 
@@ -334,7 +334,7 @@ class SphSolver final : public Solver {
     builds_since_reorder_ = 0;
     const std::size_t n = p_.owned;
     if (n == 0 || p_.size() != n) return;  // ghosts (not yet) would need their own order
-    const std::vector<std::uint32_t> order = nl_.cell_order(p_.x, p_.h, support_, skin());
+    const std::vector<std::uint32_t> order = nl_.cell_order(p_.x, p_.h, support_, skin(), {p_.id});
     std::vector<std::size_t> fill(p_.bodies.size());
     for (std::size_t b = 0; b < p_.bodies.size(); ++b) fill[b] = p_.bodies[b].begin;
     std::vector<std::uint32_t> from(n);  // new index -> old index

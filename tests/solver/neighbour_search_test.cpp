@@ -108,5 +108,82 @@ TEST(NeighbourSearch, OwnedParticlesSeeGhosts) {
   EXPECT_EQ(nl.j[nl.begin(0)], 1u);
 }
 
+// Each particle's pairs as the global ids of its neighbours, in list order.
+template <int Dim>
+std::vector<std::vector<int>> id_sequences(const NeighbourList<Dim>& nl, const std::vector<int>& id,
+                                           std::size_t owned) {
+  std::vector<std::vector<int>> out(owned);
+  for (std::size_t i = 0; i < owned; ++i)
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) out[i].push_back(id[nl.j[k]]);
+  return out;
+}
+
+// With the global ids as the ordering's key, a particle's neighbours come in the same
+// sequence (of ids) whatever the particles' storage order, and in a part of the cloud that
+// holds its own particles plus every other within reach (the ghosts of a distributed run),
+// laid over the whole cloud's extent. The oracle is the whole cloud's list in id order; a
+// list ordered by index instead fails the first comparison.
+template <int Dim>
+void same_sequences_in_any_order_and_part(unsigned seed) {
+  using Vec = typename NeighbourList<Dim>::Vec;
+  using List = NeighbourList<Dim>;
+  const std::size_t n = 6000;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.08);
+  std::vector<Vec> x(n);
+  std::vector<double> h(n);
+  std::vector<int> id(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = pos(rng);
+    h[i] = hs(rng);
+    id[i] = static_cast<int>(i);
+  }
+  const double support = 2.0, skin = 0.02;
+  List whole;
+  whole.build(x, h, n, support, skin, {id});
+  whole.evaluate_kernel(x, h, KernelType::wendland_c2);
+  const auto expected = id_sequences(whole, id, n);  // indexed by id: storage = id here
+
+  // Shuffled storage.
+  std::vector<std::size_t> perm(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::vector<Vec> xs(n);
+  std::vector<double> hs2(n);
+  std::vector<int> ids(n);
+  for (std::size_t i = 0; i < n; ++i) xs[i] = x[perm[i]], hs2[i] = h[perm[i]], ids[i] = id[perm[i]];
+  List shuffled;
+  shuffled.build(xs, hs2, n, support, skin, {ids});
+  shuffled.evaluate_kernel(xs, hs2, KernelType::wendland_c2);
+  const auto got = id_sequences(shuffled, ids, n);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(got[i], expected[static_cast<std::size_t>(ids[i])]) << "id " << ids[i];
+
+  // Three slabs along the first axis, each with its ghosts: every particle within the
+  // largest candidate radius of the slab, appended after the slab's own in shuffled order.
+  const auto extent = List::extent_of(x, h);
+  const double reach = support * extent.h_max + skin;
+  for (const auto& [a, b] : {std::pair{-1.0, -0.3}, std::pair{-0.3, 0.4}, std::pair{0.4, 1.0}}) {
+    const auto inside = [a, b](const Vec& p) { return p[0] >= a && (p[0] < b || b == 1.0); };
+    std::vector<Vec> px;
+    std::vector<double> ph;
+    std::vector<int> pid;
+    for (const std::size_t i : perm)
+      if (inside(x[i])) px.push_back(x[i]), ph.push_back(h[i]), pid.push_back(id[i]);
+    const std::size_t owned = px.size();
+    for (const std::size_t i : perm)
+      if (!inside(x[i]) && x[i][0] > a - reach && x[i][0] < b + reach)
+        px.push_back(x[i]), ph.push_back(h[i]), pid.push_back(id[i]);
+    List part;
+    part.build(px, ph, owned, support, skin, {pid, &extent});
+    part.evaluate_kernel(px, ph, KernelType::wendland_c2);
+    const auto in_part = id_sequences(part, pid, owned);
+    for (std::size_t i = 0; i < owned; ++i)
+      ASSERT_EQ(in_part[i], expected[static_cast<std::size_t>(pid[i])]) << "slab [" << a << ", " << b << "), id " << pid[i];
+  }
+}
+
+TEST(NeighbourSearch, SameSequencesInAnyOrderAndPart2D) { same_sequences_in_any_order_and_part<2>(11); }
+TEST(NeighbourSearch, SameSequencesInAnyOrderAndPart3D) { same_sequences_in_any_order_and_part<3>(12); }
+
 }  // namespace
 }  // namespace anvil
