@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ANVIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ANVIL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ANVIL_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+option(ANVIL_MPI "Distributed runs over MPI ranks (OpenMPI and Zoltan)" OFF)
 
 include(cmake/AnvilDependencies.cmake)
 include(cmake/AnvilWarnings.cmake)

@@ -29,6 +29,21 @@ endforeach()
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML
              HINTS ${_anvil_vtk_hints})
 
+# Distributed runs: MPI (Debian's OpenMPI) for the processes and messages, Zoltan (Debian's
+# libtrilinos-zoltan-dev) for the partition. Zoltan's own CMake package names static Scotch
+# libraries that Debian does not install with it, so the library is found directly; it
+# carries its own run-time dependencies.
+if(ANVIL_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the removed C++ bindings
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_path(ANVIL_ZOLTAN_INCLUDE_DIR zoltan.h PATH_SUFFIXES trilinos REQUIRED)
+  find_library(ANVIL_ZOLTAN_LIBRARY NAMES trilinos_zoltan zoltan REQUIRED)
+  add_library(anvil_zoltan UNKNOWN IMPORTED)
+  set_target_properties(anvil_zoltan PROPERTIES IMPORTED_LOCATION "${ANVIL_ZOLTAN_LIBRARY}"
+                        INTERFACE_INCLUDE_DIRECTORIES "${ANVIL_ZOLTAN_INCLUDE_DIR}")
+  find_program(ANVIL_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+endif()
+
 if(ANVIL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

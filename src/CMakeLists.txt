@@ -9,6 +9,12 @@ target_link_libraries(anvil_solver
   PUBLIC anvil::geometry Eigen3::Eigen fmt::fmt yaml-cpp OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 anvil_target_warnings(anvil_solver)
+if(ANVIL_MPI)
+  target_link_libraries(anvil_solver PUBLIC MPI::MPI_CXX PRIVATE anvil_zoltan)
+  target_compile_definitions(anvil_solver PUBLIC ANVIL_WITH_MPI=1)
+else()
+  target_compile_definitions(anvil_solver PUBLIC ANVIL_WITH_MPI=0)
+endif()
 # Same bits on every instruction set (isa.hpp, lanes.hpp): no multiply-add is fused unless the
 # source says so. sqrt without errno, so that the lanes' square roots are vector instructions
 # (a negative argument gives NaN either way). The eight-lane types never cross a call between

@@ -39,3 +39,6 @@ foreach(suite IN ITEMS geometry solver materials bodies scene run output cases c
     add_subdirectory(${suite})
   endif()
 endforeach()
+if(ANVIL_MPI)
+  add_subdirectory(parallel)
+endif()

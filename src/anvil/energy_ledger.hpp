@@ -12,11 +12,13 @@
 // rest pushed by a moving target still has a meaningful scale.
 
 #include "anvil/effects/effect.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/solver.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -32,9 +34,11 @@ class EnergyLedger {
   // mass scaling's fields (null when off; with mass scaling the kinetic energy and the work
   // of the forces are those of the inertia m s); `internal_from_e`: with the energy equation.
   // `body_forces`: some module adds a body force (its work is then reported).
+  // In a distributed run every sum is over all ranks' particles (`comm`).
   EnergyLedger(const Particles<Dim>& p, const std::vector<std::unique_ptr<Effect<Dim>>>& modules,
-               bool internal_from_e, bool body_forces)
+               bool internal_from_e, bool body_forces, const parallel::Comm& comm)
       : p_(p),
+        comm_(comm),
         modules_(modules),
         contact_force_(p.fields.template find<typename Particles<Dim>::Vec>("contact_force")),
         viscous_heating_(p.fields.template find<double>("viscous_heating")),
@@ -60,7 +64,7 @@ class EnergyLedger {
     energy_.viscous_dissipation += half * (last_.viscous + now.viscous);
     body_force_work_ += half * (last_.body_force + now.body_force);
     if (body_forces_) energy_.body_force_work = body_force_work_;
-    energy_.plastic_work += plastic_work_step;
+    energy_.plastic_work += comm_.sum(plastic_work_step);
     internal_work_ += half * (last_.internal + now.internal);
     last_ = now;
     energy_.kinetic = kinetic();
@@ -112,7 +116,12 @@ class EnergyLedger {
     }
     Powers out{.contact = contact, .viscous = viscous, .friction = friction_power};
     for (const auto& m : modules_) m->add_powers(out);
-    out.internal = -(accel - contact - out.body_force);
+    if (comm_.distributed()) {
+      std::array<double, 5> all{out.contact, accel, out.viscous, out.friction, out.body_force};
+      comm_.sum(all);
+      out.contact = all[0], accel = all[1], out.viscous = all[2], out.friction = all[3], out.body_force = all[4];
+    }
+    out.internal = -(accel - out.contact - out.body_force);
     return out;
   }
 
@@ -122,16 +131,17 @@ class EnergyLedger {
 #pragma omp parallel for schedule(static) reduction(+ : k) if (threaded(p_.owned))
     for (std::size_t i = 0; i < p_.owned; ++i)
       k += 0.5 * (scale ? p_.m[i] * (*scale)[i] : p_.m[i]) * p_.v[i].squaredNorm();
-    return k;
+    return comm_.sum(k);
   }
   double internal_from_e() const {
     double u = 0;
 #pragma omp parallel for schedule(static) reduction(+ : u) if (threaded(p_.owned))
     for (std::size_t i = 0; i < p_.owned; ++i) u += p_.m[i] * p_.e[i];
-    return u;
+    return comm_.sum(u);
   }
 
   const Particles<Dim>& p_;
+  const parallel::Comm& comm_;
   const std::vector<std::unique_ptr<Effect<Dim>>>& modules_;
   const std::vector<typename Particles<Dim>::Vec>* contact_force_;
   const std::vector<double>* viscous_heating_;

@@ -9,6 +9,8 @@
 #include "anvil/kernels.hpp"
 #include "anvil/materials/strength.hpp"
 #include "anvil/output/checkpoint_file.hpp"
+#include "anvil/parallel/halo.hpp"
+#include "anvil/parallel/partition.hpp"
 #include "anvil/passes.hpp"
 #include "anvil/rules.hpp"
 #include "anvil/solver.hpp"
@@ -51,19 +53,24 @@ void check(const SimulationConfig& c) {
 template <int Dim>
 class SphSolver final : public Solver {
  public:
-  explicit SphSolver(const SimulationConfig& config) : cfg_(config), state_(cfg_, p_, nl_, rk_) {
+  explicit SphSolver(const SimulationConfig& config)
+      : cfg_(config), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
+    if (comm_.distributed() && !distributable(cfg_).empty())
+      throw std::invalid_argument(fmt::format("cannot run over several ranks: {}", distributable(cfg_)));
     allocate_core();
+    if (comm_.distributed()) halo_ = std::make_unique<parallel::Halo<Dim>>(comm_, p_, rk_);
     modules_ = make_effects(state_, p_);
     for (auto& m : modules_) m->connect(p_);
     for (auto& m : modules_) m->add_outputs(p_);
     build_stages();
     ledger_ = std::make_unique<EnergyLedger<Dim>>(p_, modules_, cfg_.effects.energy.has_value(),
-                                                 cfg_.effects.gravity.has_value());
+                                                 cfg_.effects.gravity.has_value(), comm_);
     // The first evaluation gives the rates the first kick needs (dt = 0: no history moves).
     for (auto& s : stages_)
       if (s.info.evaluation) s.run();
     choose_time_step();
     ledger_->start(state_.friction_power);
+    gather_reports();
   }
   SphSolver(const SphSolver&) = delete;  // the modules and output callbacks point into this object
   SphSolver& operator=(const SphSolver&) = delete;
@@ -71,13 +78,14 @@ class SphSolver final : public Solver {
   void step() override {
     if (!timing_) {
       for (auto& s : stages_) s.run();
-      return;
+    } else {
+      for (auto& s : stages_) {
+        const double start = process_cpu_seconds();
+        s.run();
+        s.seconds += process_cpu_seconds() - start;
+      }
     }
-    for (auto& s : stages_) {
-      const double start = process_cpu_seconds();
-      s.run();
-      s.seconds += process_cpu_seconds() - start;
-    }
+    gather_reports();
   }
   void time_stages(bool on) override {
     timing_ = on;
@@ -91,7 +99,7 @@ class SphSolver final : public Solver {
   double time() const override { return state_.time; }
   double dt() const override { return state_.dt; }
   std::int64_t steps() const override { return state_.steps; }
-  std::size_t particle_count() const override { return p_.owned; }
+  std::size_t particle_count() const override { return total_particles_; }
   std::vector<StageInfo> stages() const override {
     std::vector<StageInfo> out;
     for (const auto& s : stages_) out.push_back(s.info);
@@ -108,8 +116,9 @@ class SphSolver final : public Solver {
     return names;
   }
   // The fields in the scene's particle order (Particles::id), whatever order the particles
-  // are stored in.
+  // are stored in; in a distributed run all on rank 0 (empty elsewhere).
   std::vector<FieldView> fields() const override {
+    if (comm_.distributed()) return gathered_fields();
     scratch_.resize(p_.outputs.size());
     std::vector<FieldView> views;
     for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
@@ -145,15 +154,31 @@ class SphSolver final : public Solver {
     out.emplace_back("output scratch", scratch);
     return out;
   }
+  Distribution distribution() const override {
+    Distribution d;
+    d.ranks = comm_.size();
+    d.min_particles = static_cast<std::size_t>(comm_.min(static_cast<double>(p_.owned)));
+    d.max_particles = static_cast<std::size_t>(comm_.max(static_cast<double>(p_.owned)));
+    d.halo_share = comm_.sum(static_cast<double>(p_.size() - p_.owned)) / static_cast<double>(std::max<std::size_t>(1, total_particles_));
+    if (halo_) {
+      d.halo_bytes = comm_.sum(halo_->bytes_sent());
+      d.messages = comm_.sum(halo_->messages());
+      d.halo_seconds = comm_.max(halo_->seconds());
+    }
+    d.rebalances = rebalances_;
+    return d;
+  }
   EnergyBalance energy() const override { return ledger_->energy(); }
-  std::vector<TargetReaction> reactions() const override { return state_.reactions; }
-  double max_penetration() const override { return state_.max_penetration; }
+  std::vector<TargetReaction> reactions() const override { return reactions_; }
+  double max_penetration() const override { return max_penetration_; }
 
   void write_state(output::CheckpointWriter& out) const override {
+    if (comm_.distributed()) throw std::runtime_error("checkpoints of a run over several ranks are not written yet");
     const_cast<SphSolver*>(this)->persist(out);  // given a writer, persist only reads
     for (const auto& m : modules_) m->save(out);
   }
   void read_state(output::CheckpointReader& in) override {
+    if (comm_.distributed()) throw std::runtime_error("a run over several ranks cannot resume a checkpoint yet");
     persist(in);
     for (auto& m : modules_) m->load(in);
     // ---- neighbour-list state: what is rebuilt from restored data rather than stored ----
@@ -193,14 +218,17 @@ class SphSolver final : public Solver {
   void allocate_core() {
     std::size_t n = 0;
     for (const auto& b : cfg_.bodies) n += b.positions.size();
+    total_particles_ = n;
+    const std::vector<int> owner = initial_owners(n);
     auto& p = p_;
-    p.allocate(n);
-    std::size_t i = 0;
+    p.allocate(static_cast<std::size_t>(std::count(owner.begin(), owner.end(), comm_.rank())));
+    std::size_t i = 0, scene_index = 0;
     for (std::size_t b = 0; b < cfg_.bodies.size(); ++b) {
       const auto& body = cfg_.bodies[b];
       const Material& mat = cfg_.materials[static_cast<std::size_t>(body.material)];
       const std::size_t begin = i;
-      for (std::size_t k = 0; k < body.positions.size(); ++k, ++i) {
+      for (std::size_t k = 0; k < body.positions.size(); ++k, ++scene_index) {
+        if (owner[scene_index] != comm_.rank()) continue;
         p.x[i] = body.positions[k].template head<Dim>();
         p.x0[i] = p.x[i];
         p.v[i] = body.velocity.template head<Dim>();
@@ -209,11 +237,12 @@ class SphSolver final : public Solver {
         p.spacing[i] = body.spacing;
         p.h[i] = body.h_over_spacing * body.spacing;
         p.body[i] = static_cast<int>(b);
-        p.id[i] = static_cast<int>(i);
+        p.id[i] = static_cast<int>(scene_index);
+        ++i;
       }
       p.bodies.push_back({begin, i, body.material});
     }
-    h_max_ = p.h.empty() ? 0.0 : *std::max_element(p.h.begin(), p.h.end());
+    h_max_ = comm_.max(p.h.empty() ? 0.0 : *std::max_element(p.h.begin(), p.h.end()));
 
     p.add_output("position", p.x);
     p.add_output("velocity", p.v);
@@ -258,9 +287,13 @@ class SphSolver final : public Solver {
     add({"kick_drift", {}, Place::drift, false, {}},
         [this, drift_velocity] { kick_drift(p_, state_.dt, drift_velocity); });
     add({"neighbours", {}, Place::neighbours, true, {"x", "h"}}, [this] {
+      if (halo_) halo_->update(std::vector<std::string>{"x"});
       if (p_.x_at_build.empty() || moved_beyond_half_skin()) {
+        if (halo_) halo_->drop();
+        if (halo_ && builds_since_reorder_ >= reorder_every_) rebalance();
         if (builds_since_reorder_ >= reorder_every_) reorder_in_cell_order();
         p_.x_at_build.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+        if (halo_) halo_->make(support_ * h_max_ + skin());
         rebuild_neighbours();
       }
       nl_.evaluate_kernel(p_.x, p_.h, cfg_.effects.kernel);
@@ -277,7 +310,8 @@ class SphSolver final : public Solver {
     add({"advance_state", {}, Place::advance, true, {}}, [this, start] { advance_state(p_, state_.dt, start); });
     add({"equation_of_state", {}, Place::pressure, true, {}}, [this] { update_pressure(p_, cfg_.materials); });
     if (consistent_momentum(cfg_)) {
-      add({"momentum", {}, Place::forces, true, {"x", "m", "rho", "p", "S"}},
+      // Reads j's correction coefficients too: gt_ji is j's corrected gradient.
+      add({"momentum", {}, Place::forces, true, {"x", "m", "rho", "p", "S", "correction"}},
           [this] { momentum_consistent(p_, nl_, rk_); });
     } else {
       // The plain kernel's force with the parts the modules joined: one pass over the pairs
@@ -304,6 +338,130 @@ class SphSolver final : public Solver {
     for (auto& s : plan.stages) stages_.push_back(std::move(s));
     std::stable_sort(stages_.begin(), stages_.end(),
                      [](const Stage<Dim>& a, const Stage<Dim>& b) { return a.info.place < b.info.place; });
+    // Distributed: the ghosts get the fields a stage reads from neighbours before it runs
+    // (the neighbour stage sends the positions itself, before it decides on a build).
+    if (halo_)
+      for (auto& s : stages_)
+        if (!s.info.neighbour_reads.empty() && s.info.name != "neighbours")
+          s.run = [this, reads = s.info.neighbour_reads, run = std::move(s.run)] {
+            halo_->update(reads);
+            run();
+          };
+  }
+
+  // ---- distributed runs (parallel/halo.hpp) -----------------------------------------------
+  // The rank of each of the scene's n particles: Zoltan's partition of their positions, each
+  // rank partitioning a slice of the scene's order (one process: all its own).
+  std::vector<int> initial_owners(std::size_t n) const {
+    if (!comm_.distributed()) return std::vector<int>(n, 0);
+    const auto ranks = static_cast<std::size_t>(comm_.size()), r = static_cast<std::size_t>(comm_.rank());
+    const std::size_t begin = n * r / ranks, end = n * (r + 1) / ranks;
+    std::vector<double> xyz;
+    std::vector<std::uint32_t> gid;
+    std::size_t index = 0;
+    for (const auto& body : cfg_.bodies)
+      for (const auto& x : body.positions) {
+        if (index >= begin && index < end) {
+          xyz.insert(xyz.end(), {x.x(), x.y(), x.z()});
+          gid.push_back(static_cast<std::uint32_t>(index));
+        }
+        ++index;
+      }
+    const std::vector<int> mine = parallel::partition(comm_, xyz, gid);
+    parallel::Bytes packed;
+    parallel::append(packed, mine.data(), mine.size());
+    std::vector<int> owner;
+    for (const auto& part : comm_.all_gather(packed)) {
+      std::vector<int> some(part.size() / sizeof(int));
+      parallel::Reader(part).read(some.data(), some.size());
+      owner.insert(owner.end(), some.begin(), some.end());
+    }
+    return owner;
+  }
+
+  // Moves particles between ranks when the most loaded one has more than 10 % over the mean:
+  // a partition of the current positions weighted by each particle's pairs (the work of
+  // the pair loops), with the owned particles only (no ghosts). Called before a build, so
+  // the pairs are those of the last list.
+  void rebalance() {
+    if (nl_.count.size() != p_.owned) return;  // no list yet
+    const double pairs = static_cast<double>(nl_.pair_count()) + static_cast<double>(p_.owned);
+    const double mean = comm_.sum(pairs) / comm_.size();
+    if (!(comm_.max(pairs) > 1.1 * mean)) return;
+    std::vector<double> xyz;
+    std::vector<std::uint32_t> gid;
+    std::vector<float> weight;
+    for (std::size_t i = 0; i < p_.owned; ++i) {
+      const Vec3 x = embed_point(p_.x[i]);
+      xyz.insert(xyz.end(), {x.x(), x.y(), x.z()});
+      gid.push_back(static_cast<std::uint32_t>(p_.id[i]));
+      weight.push_back(static_cast<float>(nl_.count[i] + 1));
+    }
+    halo_->migrate(parallel::partition(comm_, xyz, gid, weight));
+    ++rebalances_;
+  }
+  static Vec3 embed_point(const typename Particles<Dim>::Vec& x) {
+    Vec3 out = Vec3::Zero();
+    out.template head<Dim>() = x;
+    return out;
+  }
+
+  // The reports of the step summed (reactions) or maximised (penetration) over the ranks.
+  void gather_reports() {
+    reactions_ = state_.reactions;
+    max_penetration_ = state_.max_penetration;
+    if (!comm_.distributed()) return;
+    std::vector<double> sums;
+    for (const auto& r : reactions_)
+      for (int d = 0; d < 3; ++d) sums.insert(sums.end(), {r.force[d], r.moment[d]});
+    comm_.sum(sums);
+    std::size_t k = 0;
+    for (auto& r : reactions_)
+      for (int d = 0; d < 3; ++d) {
+        r.force[d] = sums[k++];
+        r.moment[d] = sums[k++];
+      }
+    max_penetration_ = comm_.max(max_penetration_);
+  }
+
+  // The output fields of all ranks, in the scene's order, on rank 0.
+  std::vector<FieldView> gathered_fields() const {
+    parallel::Bytes mine;
+    parallel::append(mine, p_.id.data(), p_.owned);
+    for (const auto& out : p_.outputs) {
+      out.fill(stored_order_);
+      const std::size_t values = p_.owned * static_cast<std::size_t>(out.components);
+      if (stored_order_.size() < values)
+        throw std::logic_error(fmt::format("output field '{}' has {} values for {} particles", out.name,
+                                           stored_order_.size(), p_.owned));
+      parallel::append(mine, stored_order_.data(), values);  // the owned particles' (not the ghosts')
+    }
+    const std::vector<parallel::Bytes> all = comm_.gather(mine);
+    scratch_.assign(p_.outputs.size(), {});
+    std::vector<FieldView> views;
+    for (std::size_t k = 0; k < p_.outputs.size(); ++k)
+      if (comm_.root()) scratch_[k].assign(total_particles_ * static_cast<std::size_t>(p_.outputs[k].components), 0.0);
+    std::vector<int> ids;
+    std::vector<double> values;
+    for (std::size_t r = 0; r < all.size(); ++r) {
+      parallel::Reader in(all[r]);
+      std::size_t count = all[r].size();  // the ids first, then each field's values
+      std::size_t per_particle = sizeof(int);
+      for (const auto& out : p_.outputs) per_particle += sizeof(double) * static_cast<std::size_t>(out.components);
+      count /= per_particle;
+      ids.resize(count);
+      in.read(ids.data(), count);
+      for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
+        const auto c = static_cast<std::size_t>(p_.outputs[k].components);
+        values.resize(count * c);
+        in.read(values.data(), values.size());
+        for (std::size_t i = 0; i < count; ++i)
+          for (std::size_t q = 0; q < c; ++q) scratch_[k][static_cast<std::size_t>(ids[i]) * c + q] = values[i * c + q];
+      }
+    }
+    for (std::size_t k = 0; k < p_.outputs.size(); ++k)
+      views.push_back({p_.outputs[k].name, p_.outputs[k].components, scratch_[k]});
+    return views;
   }
 
   // ---- neighbour list and particle order (neighbour_search.hpp) -----------------------
@@ -312,7 +470,25 @@ class SphSolver final : public Solver {
   // The list from the positions at the last build: a restart that restores the particle
   // arrays and builds_since_reorder_ calls this to continue with the identical list.
   void rebuild_neighbours() {
-    nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id});
+    if (!comm_.distributed()) {
+      nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id});
+    } else {
+      // The grid of the whole scene, so that every rank orders the neighbours alike.
+      using List = NeighbourList<Dim>;
+      const auto owned = static_cast<std::ptrdiff_t>(p_.owned);
+      typename List::Extent e = List::extent_of(std::span(p_.x_at_build).first(p_.owned), std::span(p_.h).first(p_.owned));
+      if (owned == 0) {
+        e.lo.setConstant(std::numeric_limits<double>::infinity());
+        e.hi.setConstant(-std::numeric_limits<double>::infinity());
+      }
+      std::span<double> lo(e.lo.data(), Dim), hi(e.hi.data(), Dim);
+      comm_.min(lo);
+      comm_.max(hi);
+      e.h_max = comm_.max(e.h_max);
+      e.count = total_particles_;
+      static_cast<void>(owned);
+      nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id, &e});
+    }
     ++builds_since_reorder_;
   }
 
@@ -324,7 +500,7 @@ class SphSolver final : public Solver {
     for (std::size_t i = 0; i < p_.owned; ++i)
       largest = std::max(largest, (p_.x[i] - p_.x_at_build[i]).squaredNorm());
     const double half = 0.5 * skin();
-    return largest > half * half;
+    return comm_.max(largest) > half * half;
   }
 
   // Sorts the particles of each body in cell order (neighbours in space become neighbours in
@@ -333,7 +509,7 @@ class SphSolver final : public Solver {
   void reorder_in_cell_order() {
     builds_since_reorder_ = 0;
     const std::size_t n = p_.owned;
-    if (n == 0 || p_.size() != n) return;  // ghosts (not yet) would need their own order
+    if (n == 0 || p_.size() != n) return;  // a distributed run drops its ghosts first
     const std::vector<std::uint32_t> order = nl_.cell_order(p_.x, p_.h, support_, skin(), {p_.id});
     std::vector<std::size_t> fill(p_.bodies.size());
     for (std::size_t b = 0; b < p_.bodies.size(); ++b) fill[b] = p_.bodies[b].begin;
@@ -352,7 +528,8 @@ class SphSolver final : public Solver {
       wanted = *cfg_.time.fixed_dt;
     } else {
       const PenaltyContact* contact = cfg_.effects.contact ? &*cfg_.effects.contact : nullptr;
-      wanted = stable_time_step(p_, cfg_.materials, cfg_.time.cfl, contact, p_.fields.template find<double>("mass_scale"));
+      wanted = comm_.min(stable_time_step(p_, cfg_.materials, cfg_.time.cfl, contact,
+                                          p_.fields.template find<double>("mass_scale")));
     }
     state_.dt = next_step_length(cfg_.time, state_.time, state_.steps, wanted);  // lands on end_time exactly
     if (!(state_.dt > 0.0) || !std::isfinite(state_.dt))
@@ -361,6 +538,8 @@ class SphSolver final : public Solver {
   }
 
   SimulationConfig cfg_;
+  const parallel::Comm& comm_;
+  std::size_t total_particles_ = 0;  // on all ranks
   Particles<Dim> p_;
   NeighbourList<Dim> nl_;
   CorrectionCoefficients<Dim> rk_;
@@ -368,6 +547,10 @@ class SphSolver final : public Solver {
   std::vector<std::unique_ptr<Effect<Dim>>> modules_;
   std::unique_ptr<EnergyLedger<Dim>> ledger_;
   std::vector<Stage<Dim>> stages_;
+  std::unique_ptr<parallel::Halo<Dim>> halo_;  // distributed runs only
+  std::size_t rebalances_ = 0;
+  std::vector<TargetReaction> reactions_;  // of all ranks
+  double max_penetration_ = 0;
   bool timing_ = false;
   static constexpr double support_ =
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);
@@ -383,6 +566,13 @@ class SphSolver final : public Solver {
 };
 
 }  // namespace
+
+std::string distributable(const SimulationConfig& config) {
+  if (config.effects.contact && config.effects.contact->spread)
+    return "effects.contact.spread: kernel shares each contact force out over its neighbours in three passes, "
+           "which a run over several ranks does not yet exchange between; use spread: none or one process";
+  return {};
+}
 
 int Solver::stage_of(std::string_view part) const {
   const std::vector<StageInfo> all = stages();

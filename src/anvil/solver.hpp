@@ -79,6 +79,9 @@ struct StageInfo {
   std::vector<std::string> neighbour_reads;
 };
 
+// Why the configuration cannot run over several ranks (MPI), or empty when it can.
+std::string distributable(const SimulationConfig& config);
+
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -127,6 +130,20 @@ class Solver {
   // The warnings of the effects' modules about the last evaluation (Effect::warning), in
   // the modules' order; empty when none has one. The run prints each the first time.
   virtual std::vector<std::string> warnings() const = 0;
+
+  // How a distributed run shares the particles (every rank calls it; one process: one rank
+  // with all of them): particles per rank, the ghosts over the owned particles (the halo
+  // share), the bytes and messages the ranks sent each other (ghosts and migration), and how
+  // often the particles were re-partitioned.
+  struct Distribution {
+    int ranks = 1;
+    std::size_t min_particles = 0, max_particles = 0;
+    double halo_share = 0;
+    std::uint64_t halo_bytes = 0, messages = 0;
+    std::size_t rebalances = 0;
+    double halo_seconds = 0;  // wall time in the halo's messages, on the rank with the most
+  };
+  virtual Distribution distribution() const = 0;
 
   virtual EnergyBalance energy() const = 0;
   virtual std::vector<TargetReaction> reactions() const = 0;

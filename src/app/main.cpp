@@ -2,6 +2,7 @@
 // this file only lists them.
 #include "anvil/build_info.hpp"
 #include "anvil/isa.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "anvil: {}\n", e.what());
     return anvil::app::exit_bad_input;
   }
+  // A run started by mpirun or srun is one rank of a distributed run (parallel/comm.hpp).
+  anvil::parallel::Session mpi(argc, argv);
   CLI::App app{"Anvil: SPH impact and forming against rigid tools of any shape", "anvil"};
   app.set_version_flag("--version", [] { return anvil::build_info(); },
                        "Print the version of Anvil and of the libraries it was built with");

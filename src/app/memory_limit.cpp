@@ -1,4 +1,5 @@
 // --memory-limit and the memory check that check, estimate and run make before loading a scene.
+#include "anvil/parallel/comm.hpp"
 #include "commands.hpp"
 
 #include <fmt/core.h>
@@ -27,7 +28,7 @@ run::MemoryBudget memory_budget(const std::optional<double>& limit) {
 
 bool fits_memory(const run::Estimate& estimate, const run::MemoryBudget& budget, double spacing_factor) {
   const auto refusal = run::memory_refusal(estimate, budget, spacing_factor);
-  if (refusal) fmt::print(stderr, "{}\n", *refusal);
+  if (refusal && parallel::world().root()) fmt::print(stderr, "{}\n", *refusal);
   return !refusal;
 }
 

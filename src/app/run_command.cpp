@@ -2,9 +2,11 @@
 // `anvil run --resume DIR`: a run continued from its latest checkpoint.
 #include "anvil/output/checkpoint_file.hpp"
 #include "anvil/output/output_error.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/run/run.hpp"
 #include "anvil/run/stability_guard.hpp"
 #include "anvil/scene/scene.hpp"
+#include "anvil/solver.hpp"
 #include "commands.hpp"
 
 #include <fmt/core.h>
@@ -154,7 +156,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       // A resumed run has part of its output on disk already: only a new one is checked.
       if (!resumed)
         if (const auto disk = run::disk_verdict(e, run::free_disk_bytes(options.out_dir), options.out_dir)) {
-          fmt::print(stderr, "{}\n", disk->message);
+          if (parallel::world().root()) fmt::print(stderr, "{}\n", disk->message);
           if (disk->refuse) {
             exit_code = exit_bad_input;
             return;
@@ -162,7 +164,24 @@ void add_run_command(CLI::App& app, int& exit_code) {
         }
       s = scene::load_scene(scene_file, overrides);
     } catch (const scene::InputError& e) {
-      fmt::print(stderr, "{}\n", e.what());
+      if (parallel::world().root()) fmt::print(stderr, "{}\n", e.what());
+      exit_code = exit_bad_input;
+      return;
+    }
+    // Every rank of a distributed run has read the same scene and judged it alike: rank 0
+    // speaks for all.
+    const parallel::Comm& comm = parallel::world();
+    if (comm.distributed() && (resumed || s.output.checkpoint.enabled())) {
+      if (comm.root())
+        fmt::print(stderr,
+                   "anvil run: checkpoints and --resume are not available in a run over {} ranks yet: "
+                   "run {} without mpirun, or without output.checkpoint and --checkpoint-*\n",
+                   comm.size(), scene_file);
+      exit_code = exit_bad_input;
+      return;
+    }
+    if (comm.distributed() && !distributable(s.config).empty()) {
+      if (comm.root()) fmt::print(stderr, "anvil run: {}: cannot run over {} ranks: {}\n", scene_file, comm.size(), distributable(s.config));
       exit_code = exit_bad_input;
       return;
     }
@@ -171,7 +190,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     options.stop = &interrupted;
     ProgressReporter progress;
     options.on_progress = [&progress](const run::Progress& p) { progress(p); };
-    options.on_note = [](const std::string& line) {
+    options.on_note = [](const std::string& line) {  // the run calls it on rank 0 only
       fmt::print(stderr, "{}\n", line);
       std::fflush(stderr);
     };
@@ -182,23 +201,32 @@ void add_run_command(CLI::App& app, int& exit_code) {
     };
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    for (const auto& line : s.reports) fmt::print("{}\n", line);
+    if (comm.root())
+      for (const auto& line : s.reports) fmt::print("{}\n", line);
     run::RunResult r;
+    // Files are written by rank 0 alone: a failure to write stops every rank from there.
+    const auto stop_all = [&comm](int code) {
+      std::fflush(stderr);
+      if (comm.distributed()) comm.abort(code);
+      return code;
+    };
     try {
       r = run::run_scene(s, options);
     } catch (const output::CheckpointError& e) {
       fmt::print(stderr, "anvil run --resume: {}\n", e.what());
-      exit_code = exit_bad_input;
+      exit_code = stop_all(exit_bad_input);
       return;
     } catch (const output::OutputError& e) {
       fmt::print(stderr, "anvil run: cannot write the results: {}\n", e.what());
-      exit_code = exit_bad_input;
+      exit_code = stop_all(exit_bad_input);
       return;
-    } catch (const run::NumericalFailure& e) {
-      fmt::print(stderr, "anvil run: {}\n", e.what());
+    } catch (const run::NumericalFailure& e) {  // every rank's, alike
+      if (comm.root()) fmt::print(stderr, "anvil run: {}\n", e.what());
       exit_code = exit_numerical_failure;
       return;
     }
+    exit_code = r.interrupted ? 130 : exit_ok;
+    if (!comm.root()) return;
     fmt::print("{} {} steps to t = {:.6g} s in {:.1f} s wall; {} frames\n",
                r.interrupted ? "interrupted after" : "done:", r.steps, r.end_time, r.wall_seconds,
                r.frames);
@@ -206,7 +234,6 @@ void add_run_command(CLI::App& app, int& exit_code) {
       fmt::print("{} checkpoints written; continue a stopped run with: anvil run --resume {}\n",
                  r.checkpoints, options.out_dir.string());
     fmt::print("open {} in ParaView; summary in {}\n", r.pvd.string(), r.summary.string());
-    exit_code = r.interrupted ? 130 : exit_ok;
   });
 }
 

@@ -21,7 +21,8 @@ class BoundaryModule final : public Effect<Dim> {
   void add_outputs(Particles<Dim>& p) override {
     p.add_output("colour_ratio", fields_.colour_ratio);
     p.add_output("boundary", 1, [this](std::vector<double>& out) {
-      out.assign(fields_.is_boundary.begin(), fields_.is_boundary.end());
+      const auto owned = static_cast<std::ptrdiff_t>(s_.p.owned);  // not the ghosts of a distributed run
+      out.assign(fields_.is_boundary.begin(), fields_.is_boundary.begin() + owned);
     });
   }
   void add_stages(StagePlan<Dim>& plan) override {

@@ -6,11 +6,13 @@
 #include "anvil/output/history.hpp"
 #include "anvil/output/output_error.hpp"
 #include "anvil/output/summary.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/run/stability_guard.hpp"
 #include "anvil/solver.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -306,9 +308,13 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto start = clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   const SimulationConfig& config = scene.config;
+  // In a distributed run every rank steps and decides alike (the solver's figures are of all
+  // ranks); rank 0 alone writes the files.
+  const parallel::Comm& comm = parallel::world();
+  const bool writer = comm.root();
 
   // A resumed run checks its checkpoint against the scene before it touches the folder.
-  if (!options.resume) prepare_folder(options.out_dir, scene, false);
+  if (!options.resume && writer) prepare_folder(options.out_dir, scene, false);
   std::unique_ptr<Solver> solver = Solver::create(config);
   LoopState loop;
   if (options.resume) {
@@ -322,19 +328,27 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
     loop.first_dt = solver->dt();
   }
   if (config.effects.mass_scaling && options.on_note) {
-    const nlohmann::json bodies = body_summary(config, solver->fields());
-    for (const auto& b : config.bodies)
+    const auto fields = solver->fields();
+    const nlohmann::json bodies = writer ? body_summary(config, fields) : nlohmann::json();
+    if (writer)
+      for (const auto& b : config.bodies)
       options.on_note(fmt::format("mass scaling to dt {:.3g} s: body '{}' +{:.4g} {} ({:.1f} % of its mass); first step {:.3g} s",
                                   config.effects.mass_scaling->target_dt, b.name, bodies[b.name]["added_mass"].get<double>(),
                                   config.dimension == 2 ? "kg per m of depth" : "kg",
                                   100 * bodies[b.name]["added_mass_over_mass"].get<double>(), solver->dt()));
   }
   // The frames and history rows written after the checkpoint are dropped here.
-  output::FrameSeries series(options.out_dir, config.targets, loop.frame_times);
-  const auto history_path = options.out_dir / "history.csv";
-  output::HistoryWriter history =
-      options.resume ? output::HistoryWriter::resume(history_path, history_columns(config), loop.history_rows)
-                     : output::HistoryWriter(history_path, history_columns(config));
+  std::optional<output::FrameSeries> series;
+  std::optional<output::HistoryWriter> history;
+  if (writer) {
+    series.emplace(options.out_dir, config.targets, loop.frame_times);
+    const auto history_path = options.out_dir / "history.csv";
+    if (options.resume)
+      history.emplace(output::HistoryWriter::resume(history_path, history_columns(config), loop.history_rows));
+    else
+      history.emplace(history_path, history_columns(config));
+  }
+  std::size_t frames_written = loop.frame_times.size();
 
   double min_spacing = std::numeric_limits<double>::infinity();
   for (const auto& b : config.bodies) min_spacing = std::min(min_spacing, b.spacing);
@@ -349,17 +363,20 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   const auto write_output = [&] {
     guard.check(*solver);  // never a bad state into a file
     const auto fields = solver->fields();
-    series.write_frame(solver->time(), fields, contact_pressure.compute(config, fields, solver->time(), 2 * max_h));
-    history.append(history_row(config, *solver, loop.step_penetration));
+    ++frames_written;
+    if (writer) {
+      series->write_frame(solver->time(), fields, contact_pressure.compute(config, fields, solver->time(), 2 * max_h));
+      history->append(history_row(config, *solver, loop.step_penetration));
+    }
     loop.step_penetration = 0;
     for (const std::string& w : solver->warnings())  // each effect's once, at its first frame
-      if (warned.insert(w.substr(0, w.find(':'))).second && options.on_note)
+      if (warned.insert(w.substr(0, w.find(':'))).second && options.on_note && writer)
         options.on_note(fmt::format("warning: t = {:.4g} s: {}", solver->time(), w));
     if (config.effects.mass_scaling && a_tool_presses(config, solver->reactions(), solver->time()) &&
         past_elastic_ramp(config, solver->energy())) {
       const double ratio = kinetic_to_internal(solver->energy());
       if (ratio > quasi_static_limit && loop.max_kinetic_to_internal_pressing <= quasi_static_limit &&
-          options.on_note)
+          options.on_note && writer)
         options.on_note(fmt::format(
             "warning: t = {:.4g} s: the kinetic energy is {:.1f} % of the internal energy while a tool presses "
             "(above {:.0f} %: the result is not quasi-static); lower effects.mass_scaling.target_dt "
@@ -384,8 +401,8 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
     guard.check(*solver);  // never a bad state into a checkpoint either
     LoopState saved = loop;
     saved.wall_seconds += wall();
-    saved.frame_times = series.frame_times();
-    saved.history_rows = history.rows();
+    saved.frame_times = series->frame_times();
+    saved.history_rows = history->rows();
     run::write_checkpoint(options.out_dir, scene, options.invocation, *solver, saved);
     ++checkpoints_written;
     last_checkpoint_wall = wall();
@@ -402,7 +419,8 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   // likewise: they save the state between two steps and change nothing.
   try {
     while (solver->time() < end) {
-      if (options.stop && options.stop->load()) {
+      // Every rank stops at the same step when any was asked to.
+      if (options.stop && comm.any(options.stop->load())) {
         interrupted = true;
         break;
       }
@@ -415,15 +433,17 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
         while (loop.next_output <= solver->time() + 1e-12 * interval) loop.next_output += interval;
       }
       if (checkpoints && checkpoint_due()) save_checkpoint();
-      if (options.on_progress)
+      if (options.on_progress && writer)
         options.on_progress({solver->time(), end, solver->steps(), solver->dt(), loop.wall_seconds + wall()});
     }
     if (interrupted) {
       // The checkpoint first: a resumed run drops the extra frame below, which an
       // uninterrupted run does not have.
       if (checkpoints) save_checkpoint();
-      const std::vector<double> times = series.frame_times();
-      if (times.empty() || solver->time() > times.back()) write_output();
+      // The same on every rank: the frame times are the output times the loop reached.
+      if (comm.broadcast(writer && (series->frame_times().empty() || solver->time() > series->frame_times().back())
+                             ? "yes" : "") == "yes")
+        write_output();
     }
   } catch (const NumericalFailure& e) {
     failure = e.what();
@@ -433,10 +453,10 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   result.steps = solver->steps();
   result.end_time = solver->time();
   result.wall_seconds = loop.wall_seconds + wall();  // earlier sessions of a resumed run included
-  result.frames = series.frame_count();
+  result.frames = writer ? series->frame_count() : frames_written;
   result.interrupted = interrupted;
   result.checkpoints = checkpoints_written;
-  result.pvd = series.pvd_path();
+  result.pvd = options.out_dir / "series.pvd";
   result.summary = options.out_dir / "summary.json";
 
   const EnergyBalance energy = solver->energy();
@@ -464,9 +484,25 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
       {"reactions", solver->reactions()},
       {"effects", solver->effects()},
       {"stages", stages},
-      {"bodies", failure.empty() ? body_summary(config, solver->fields()) : nlohmann::json::object()},
+      {"bodies", nlohmann::json::object()},
       {"frames", result.frames},
   };
+  if (failure.empty()) {
+    const auto fields = solver->fields();
+    if (writer) summary["bodies"] = body_summary(config, fields);
+  }
+  if (comm.distributed()) {
+    const Solver::Distribution d = solver->distribution();
+    summary["distributed"] = {{"ranks", d.ranks},
+                              {"threads_per_rank", omp_get_max_threads()},
+                              {"particles_per_rank_min", d.min_particles},
+                              {"particles_per_rank_max", d.max_particles},
+                              {"halo_share", d.halo_share},
+                              {"halo_bytes", d.halo_bytes},
+                              {"messages", d.messages},
+                              {"rebalances", d.rebalances},
+                              {"communication_share", result.wall_seconds > 0 ? d.halo_seconds / result.wall_seconds : 0.0}};
+  }
   if (config.time.tool_speed_scale != 1.0) summary["tool_speed_scale"] = config.time.tool_speed_scale;
   if (config.effects.mass_scaling)
     summary["quasi_static"] = {{"max_kinetic_to_internal_while_pressing", loop.max_kinetic_to_internal_pressing},
@@ -474,10 +510,10 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   if (!failure.empty()) {
     // The solver's state is not finite: the summary keeps only what is.
     for (const char* key : {"energy", "reactions", "energy_balance_error"}) summary.erase(key);
-    output::write_json(result.summary, summary);
+    if (writer) output::write_json(result.summary, summary);
     throw NumericalFailure(failure);
   }
-  output::write_json(result.summary, summary);
+  if (writer) output::write_json(result.summary, summary);
   return result;
 }
 

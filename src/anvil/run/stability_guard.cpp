@@ -1,5 +1,6 @@
 #include "anvil/run/stability_guard.hpp"
 
+#include "anvil/parallel/comm.hpp"
 #include "anvil/step_schedule.hpp"
 
 #include <fmt/format.h>
@@ -14,7 +15,22 @@ StabilityGuard::StabilityGuard(const SimulationConfig& config, double first_dt, 
     reference_density_.push_back(config.materials[static_cast<std::size_t>(b.material)].density);
 }
 
+// In a distributed run the fields are gathered on rank 0, which checks them and tells every
+// rank its verdict: all stop together, with one message.
 void StabilityGuard::check(const Solver& solver) const {
+  const parallel::Comm& comm = parallel::world();
+  if (!comm.distributed()) return check_fields(solver);
+  std::string failure;
+  try {
+    check_fields(solver);
+  } catch (const NumericalFailure& e) {
+    failure = e.what();
+  }
+  failure = comm.broadcast(failure);
+  if (!failure.empty()) throw NumericalFailure(failure);
+}
+
+void StabilityGuard::check_fields(const Solver& solver) const {
   const auto fields = solver.fields();
   const FieldView* position = nullptr;
   const FieldView* body = nullptr;

@@ -35,6 +35,8 @@ class StabilityGuard {
   void check(const Solver& solver) const;
 
  private:
+  void check_fields(const Solver& solver) const;
+
   const SimulationConfig& config_;
   double first_dt_;
   GuardSettings settings_;

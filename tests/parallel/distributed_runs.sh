@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# A scene over 2 and 3 MPI ranks gives the one-process run's particle frames byte for byte
+# (every field of every particle of every frame: the frames are written in the scene's
+# particle order, so equal bytes are equal arrays), the same series.pvd and the same steps;
+# history.csv's time, step and dt columns are identical and its sums over the ranks
+# (energies, reactions) agree within 1e-12 relative (they are added in another order). The
+# paper's three cases, the moving-punch forming case and a coarse 3-D Taylor bar (which
+# re-partitions its particles on the way); one run with two threads per rank. Then the
+# failures: a numerical failure ends every rank with exit code 3 and one message, a missing
+# scene exits 2 with one message, and what distributed runs do not offer yet is refused
+# (exit 2).
+# Usage: distributed_runs.sh MPIRUN ANVIL SOURCE_DIR WORK_DIR
+set -euo pipefail
+mpirun=$1 anvil=$2 src=$3 work=$4
+rm -rf "$work"
+mkdir -p "$work"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+fail() { echo "FAIL: $*"; exit 1; }
+ranks() { local n=$1; shift; "$mpirun" --oversubscribe -np "$n" "$@"; }
+
+compare() {  # compare NAME REFERENCE_DIR DISTRIBUTED_DIR RANKS
+  local name=$1 ref=$2 run=$3 n=$4
+  local frames
+  frames=$(cd "$ref" && find frames -type f | sort)
+  [ -n "$frames" ] || fail "$name: the reference wrote no frames"
+  [ "$frames" = "$(cd "$run" && find frames -type f | sort)" ] || fail "$name on $n ranks: other frame files"
+  for f in $frames series.pvd scene.resolved.yaml; do
+    cmp -s "$ref/$f" "$run/$f" || fail "$name on $n ranks: $f differs from the one-process run's"
+  done
+  python3 - "$ref" "$run" "$n" "$name" <<'PY'
+import csv, json, sys
+ref, run, n, name = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+a = list(csv.reader(open(f"{ref}/history.csv")))
+b = list(csv.reader(open(f"{run}/history.csv")))
+assert a[0] == b[0] and len(a) == len(b), f"{name}: history.csv columns or rows differ"
+exact = {"time", "step", "dt", "max_penetration"}
+for col, key in enumerate(a[0]):
+    va = [float(r[col]) for r in a[1:]]
+    vb = [float(r[col]) for r in b[1:]]
+    if key in exact:
+        assert va == vb, f"{name} on {n} ranks: history column {key} differs"
+        continue
+    # Sums over the ranks: the same terms added in another order, relative 1e-12 of the
+    # column's largest value. A reaction component is a sum of contact forces that may cancel
+    # (the side force on a symmetric trough): relative to the largest of its target's force
+    # components, and a moment (zero but for round-off on a symmetric part) to that force
+    # times a lever of 1 m, larger than these scenes. The balance error is itself relative
+    # (a difference of energies over the total): 1e-12 absolute.
+    def largest(k):
+        return max(abs(float(r[a[0].index(k)])) for r in a[1:] + b[1:])
+    if key == "energy_balance_error":
+        scale = 1.0
+    elif key[-3:] in ("_fx", "_fy", "_fz", "_mx", "_my", "_mz"):
+        target = key[:-3]
+        scale = max(largest(f"{target}_f{c}") for c in "xyz")
+        if key[-2] == "m":
+            scale = max(scale, max(largest(f"{target}_m{c}") for c in "xyz"))
+    else:
+        scale = largest(key)
+    scale = scale or 1.0
+    worst = max(abs(x - y) for x, y in zip(va, vb)) / scale
+    assert worst <= 1e-12, f"{name} on {n} ranks: history column {key} off by {worst:.2e} relative"
+sa, sb = json.load(open(f"{ref}/summary.json")), json.load(open(f"{run}/summary.json"))
+for key in ("particles", "steps", "end_time", "frames", "bodies"):
+    assert sa[key] == sb[key], f"{name} on {n} ranks: summary '{key}' {sa[key]} vs {sb[key]}"
+d = sb["distributed"]
+assert d["ranks"] == n and d["particles_per_rank_min"] > 0, d
+assert d["particles_per_rank_max"] * n >= sa["particles"], d
+PY
+}
+
+run_case() {  # run_case NAME SCENE ARGS...
+  local name=$1 scene=$2
+  shift 2
+  "$anvil" run "$scene" --threads 1 --out "$work/$name-1" "$@" >"$work/$name-1.log" 2>&1 \
+    || { cat "$work/$name-1.log"; fail "$name: the one-process run failed"; }
+  for n in 2 3; do
+    ranks "$n" "$anvil" run "$scene" --threads 1 --out "$work/$name-$n" "$@" >"$work/$name-$n.log" 2>&1 \
+      || { cat "$work/$name-$n.log"; fail "$name on $n ranks failed"; }
+    compare "$name" "$work/$name-1" "$work/$name-$n" "$n"
+  done
+  echo "$name: identical on 1, 2 and 3 ranks"
+}
+
+run_case plate_wave "$src/cases/plate_wave.yaml"
+run_case rod_wedge "$src/cases/rod_wedge.yaml"
+run_case bar_halfcircle "$src/cases/bar_halfcircle.yaml"
+run_case forming "$src/cases/hard/forming.yaml"
+run_case taylor "$src/cases/validation/taylor_copper_190.yaml" --spacing-factor 2 --end-time 60e-6
+python3 -c "
+import json, sys
+d = json.load(open('$work/taylor-3/summary.json'))['distributed']
+assert d['rebalances'] >= 1, f'the Taylor bar on 3 ranks was never re-partitioned: {d}'
+print('taylor on 3 ranks: re-partitioned', d['rebalances'], 'times, same frames')"
+
+# Two threads per rank.
+ranks 2 "$anvil" run "$src/cases/plate_wave.yaml" --threads 2 --out "$work/threads" >"$work/threads.log" 2>&1 \
+  || { cat "$work/threads.log"; fail "plate_wave on 2 ranks x 2 threads failed"; }
+compare plate_wave_threads "$work/plate_wave-1" "$work/threads" 2
+
+# A numerical failure (the guard, on whichever rank holds the particle): exit 3 on all, one message.
+set +e
+ranks 3 "$anvil" run "$src/tests/cases/unstable_fixed_step.yaml" --threads 1 --out "$work/unstable" >"$work/unstable.log" 2>&1
+code=$?
+set -e
+[ "$code" -eq 3 ] || { cat "$work/unstable.log"; fail "a numerical failure on 3 ranks exited $code, not 3"; }
+[ "$(grep -c 'numerical failure at' "$work/unstable.log")" -eq 1 ] || { cat "$work/unstable.log"; fail "the failure is not told once"; }
+
+# Bad input: exit 2, the message once.
+set +e
+ranks 3 "$anvil" run "$work/no_such_scene.yaml" --out "$work/missing" >"$work/missing.log" 2>&1
+code=$?
+set -e
+[ "$code" -eq 2 ] || { cat "$work/missing.log"; fail "a missing scene on 3 ranks exited $code, not 2"; }
+[ "$(grep -c 'no_such_scene.yaml' "$work/missing.log")" -eq 1 ] || { cat "$work/missing.log"; fail "the missing scene is not named once"; }
+
+# Not yet available over several ranks: refused with exit 2 and the reason.
+set +e
+ranks 2 "$anvil" run "$src/cases/plate_wave.yaml" --checkpoint-interval 1e-5 --out "$work/checkpoint" >"$work/checkpoint.log" 2>&1
+code=$?
+set -e
+[ "$code" -eq 2 ] && grep -q "checkpoints and --resume are not available" "$work/checkpoint.log" \
+  || { cat "$work/checkpoint.log"; fail "checkpoints on 2 ranks were not refused (exit $code)"; }
+echo "failures: exit 3 and 2 on every rank, one message each"
