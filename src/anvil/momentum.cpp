@@ -45,7 +45,7 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
     std::array<D4, Dim> acc{};
     const std::size_t end = nl.end(i);
     for (std::size_t k = nl.begin(i); k < end; k += width) {
-      // j < owned: the coefficients exist for owned particles only.
+      // j may be a ghost of a distributed run: the halo sends it its coefficients.
       const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
       const auto xj = gather_rows<Dim>(xs, bl.j, Dim);
       std::array<D4, Dim> xij, xji;

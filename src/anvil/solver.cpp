@@ -187,6 +187,7 @@ class SphSolver final : public Solver {
     const int builds = builds_since_reorder_;
     rebuild_neighbours();
     builds_since_reorder_ = builds;
+    gather_reports();
   }
 
  private:

@@ -47,8 +47,9 @@ SimulationConfig everything_on(int dim) {
   return c;
 }
 
-// Every field a stage reads from neighbours is one the solver holds: what a halo exchange
-// would send exists. And every module that runs owns what it publishes.
+// Every field a stage reads from neighbours is one the solver holds: what the halo exchange
+// of a distributed run sends exists ("correction": the kernel correction's coefficients,
+// held by its module). And every module that runs owns what it publishes.
 TEST(EffectModules, NeighbourReadsAreRegisteredFields) {
   for (int dim : {2, 3}) {
     for (bool consistent : {false, true}) {
@@ -58,7 +59,8 @@ TEST(EffectModules, NeighbourReadsAreRegisteredFields) {
       const std::vector<std::string> fields = s->particle_fields();
       for (const auto& stage : s->stages())
         for (const auto& read : stage.neighbour_reads)
-          EXPECT_TRUE(contains(fields, read)) << stage.name << " reads '" << read << "', which no module registers";
+          EXPECT_TRUE(read == "correction" ? contains(s->effects(), "correction") : contains(fields, read))
+              << stage.name << " reads '" << read << "', which no module registers";
       for (const char* f : {"plastic_strain", "temperature", "viscous_heating", "e_start", "colour_ratio",
                             "is_boundary", "contact_force", "penetration", "friction_traction",
                             "contact_allowance", "xsph_velocity", "artificial_stress"})
