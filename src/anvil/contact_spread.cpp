@@ -85,22 +85,30 @@ std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& n
   using Vec = VecOf<Dim>;
   const std::size_t n = p.owned;
   auto& need = scratch.need;
-  auto& share = scratch.share;
-  auto& total = scratch.total;
+  auto& share = *scratch.share;
+  auto& total = *scratch.total;
   auto& spread = scratch.spread;
+  const auto exchange = [&scratch](std::vector<std::string> names) {
+    if (scratch.exchange) scratch.exchange(names);
+  };
+  // The ghosts' contact forces, just computed by their owners.
+  exchange({"contact_force"});
+  // A particle needs its share when it or a neighbour is in contact (the lists are symmetric:
+  // the same as marking every contact particle's neighbours).
   need.assign(n, 0);
-  share.resize(n);
-  total.assign(n, 0.0);
+  std::fill(total.begin(), total.end(), 0.0);
   spread.resize(n);
   bool any = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (force[i].squaredNorm() == 0.0) continue;
-    any = true;
-    need[i] = 1;
-    for (std::size_t e = nl.begin(i); e < nl.end(i); ++e) need[nl.j[e]] = 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    bool near = force[k].squaredNorm() != 0.0;
+    for (std::size_t e = nl.begin(k); e < nl.end(k) && !near; ++e) near = force[nl.j[e]].squaredNorm() != 0.0;
+    need[k] = near ? 1 : 0;
+    any = any || force[k].squaredNorm() != 0.0;
   }
-  if (!any) return 0;
+  // One process may stop here; the ranks of a distributed run go through every exchange.
+  if (!any && !scratch.exchange) return 0;
   surface_shares(p, nl, rk, need, share);
+  exchange({"contact_spread_share"});
 
   // D_i over i and its neighbours.
 #pragma omp parallel for schedule(dynamic, 64) if (threaded(n))
@@ -121,6 +129,7 @@ std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& n
     // i keeps its force rather than share it out amplified.
     total[i] = d > 0.25 * positive ? d : 0.0;
   }
+  exchange({"contact_spread_total"});
 
   // Gathered by each k from the contact particles around it (the list is symmetric), so
   // the sums run in the list's order whatever the threads.

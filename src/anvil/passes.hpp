@@ -14,6 +14,8 @@
 #include "anvil/rk_correction.hpp"
 #include "anvil/solver.hpp"
 
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace anvil {
@@ -138,12 +140,18 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> fields,
 // contact_spread.cpp (contact.spread: kernel): each contact particle's force shared out over
 // the particles within its kernel in proportion to their share of the body's surface along
 // its normal. rk: the correction's coefficients with the consistent force, null with the
-// plain one. The scratch arrays are kept between calls.
+// plain one. The scratch arrays are kept between calls; `share` and `total` are particle
+// fields (the module registers them as contact_spread_share and contact_spread_total),
+// because the passes read them from neighbours. `exchange`, in a distributed run, sends
+// the ghosts the named fields (the contact force, then the shares, then the totals) between
+// the passes; null in one process.
 template <int Dim>
 struct ContactSpreadScratch {
   std::vector<char> need;
-  std::vector<typename Particles<Dim>::Vec> share, spread;
-  std::vector<double> total;
+  std::vector<typename Particles<Dim>::Vec> spread;
+  std::vector<typename Particles<Dim>::Vec>* share = nullptr;
+  std::vector<double>* total = nullptr;
+  std::function<void(const std::vector<std::string>&)> exchange;
 };
 // Returns how many particles took shares from contacts facing each other (normals more than
 // 120 degrees apart): a part thinner than about 4h between two contacts, where the layers the

@@ -55,10 +55,11 @@ class SphSolver final : public Solver {
  public:
   explicit SphSolver(const SimulationConfig& config)
       : cfg_(config), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
-    if (comm_.distributed() && !distributable(cfg_).empty())
-      throw std::invalid_argument(fmt::format("cannot run over several ranks: {}", distributable(cfg_)));
     allocate_core();
-    if (comm_.distributed()) halo_ = std::make_unique<parallel::Halo<Dim>>(comm_, p_, rk_);
+    if (comm_.distributed()) {
+      halo_ = std::make_unique<parallel::Halo<Dim>>(comm_, p_, rk_);
+      state_.exchange = [this](const std::vector<std::string>& names) { halo_->update(names); };
+    }
     modules_ = make_effects(state_, p_);
     for (auto& m : modules_) m->connect(p_);
     for (auto& m : modules_) m->add_outputs(p_);
@@ -567,13 +568,6 @@ class SphSolver final : public Solver {
 };
 
 }  // namespace
-
-std::string distributable(const SimulationConfig& config) {
-  if (config.effects.contact && config.effects.contact->spread)
-    return "effects.contact.spread: kernel shares each contact force out over its neighbours in three passes, "
-           "which a run over several ranks does not yet exchange between; use spread: none or one process";
-  return {};
-}
 
 int Solver::stage_of(std::string_view part) const {
   const std::vector<StageInfo> all = stages();

@@ -79,9 +79,6 @@ struct StageInfo {
   std::vector<std::string> neighbour_reads;
 };
 
-// Why the configuration cannot run over several ranks (MPI), or empty when it can.
-std::string distributable(const SimulationConfig& config);
-
 class Solver {
  public:
   virtual ~Solver() = default;

@@ -180,11 +180,6 @@ void add_run_command(CLI::App& app, int& exit_code) {
       exit_code = exit_bad_input;
       return;
     }
-    if (comm.distributed() && !distributable(s.config).empty()) {
-      if (comm.root()) fmt::print(stderr, "anvil run: {}: cannot run over {} ranks: {}\n", scene_file, comm.size(), distributable(s.config));
-      exit_code = exit_bad_input;
-      return;
-    }
     options.resume = resumed.has_value();
     options.invocation = run::Invocation{scene_file, overrides, threads};
     options.stop = &interrupted;

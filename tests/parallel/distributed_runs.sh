@@ -4,8 +4,9 @@
 # particle order, so equal bytes are equal arrays), the same series.pvd and the same steps;
 # history.csv's time, step and dt columns are identical and its sums over the ranks
 # (energies, reactions) agree within 1e-12 relative (they are added in another order). The
-# paper's three cases, the moving-punch forming case and a coarse 3-D Taylor bar (which
-# re-partitions its particles on the way); one run with two threads per rank. Then the
+# paper's three cases, the moving-punch forming case, the start of the closed-die forging
+# (contact spread over the kernel) and a coarse 3-D Taylor bar (which re-partitions its
+# particles on the way); one run with two threads per rank. Then the
 # failures: a numerical failure ends every rank with exit code 3 and one message, a missing
 # scene exits 2 with one message, and what distributed runs do not offer yet is refused
 # (exit 2).
@@ -86,6 +87,9 @@ run_case plate_wave "$src/cases/plate_wave.yaml"
 run_case rod_wedge "$src/cases/rod_wedge.yaml"
 run_case bar_halfcircle "$src/cases/bar_halfcircle.yaml"
 run_case forming "$src/cases/hard/forming.yaml"
+# A die stroke with mass scaling and the contact force spread over the kernel (three passes,
+# the ghosts refreshed between them).
+run_case closed_die "$src/cases/forming/closed_die.yaml" --spacing-factor 2 --end-time 2e-4
 run_case taylor "$src/cases/validation/taylor_copper_190.yaml" --spacing-factor 2 --end-time 60e-6
 python3 -c "
 import json, sys

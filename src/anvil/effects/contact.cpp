@@ -33,6 +33,11 @@ class ContactModule final : public Effect<Dim> {
                 p.fields.add("travel_at_contact_query", p.owned, 0.0)} {
     if (params_.allow_initial_penetration) fields_.allowance = &p.fields.add("contact_allowance", p.owned, -1.0);
     if (params_.friction) fields_.friction_traction = &p.fields.add("friction_traction", p.owned, Vec::Zero().eval());
+    if (params_.spread) {
+      spread_scratch_.share = &p.fields.add("contact_spread_share", p.owned, Vec::Zero().eval());
+      spread_scratch_.total = &p.fields.add("contact_spread_total", p.owned, 0.0);
+      spread_scratch_.exchange = s.exchange;
+    }
   }
   std::string name() const override { return "contact"; }
   void connect(Particles<Dim>& p) override { is_boundary_ = p.fields.template find<char>("is_boundary"); }

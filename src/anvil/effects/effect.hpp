@@ -46,6 +46,9 @@ struct StepState {
   double max_penetration = 0;
   double friction_power = 0;   // W, sum f_t . (v_i - v_surface)
   double plastic_work_step = 0;  // J, of the last committed return map
+  // In a distributed run: sends the ghosts the named fields, for a stage that reads from
+  // neighbours what an earlier pass of the same stage wrote (null in one process).
+  std::function<void(const std::vector<std::string>&)> exchange;
 };
 
 // The powers the energy ledger integrates (solver.cpp), W.
