@@ -20,6 +20,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scene;
     int threads = 0;
+    int ranks = 1;
     double spacing_factor = 1.0;
     double calibration = 0.5;
     bool json = false;
@@ -29,6 +30,9 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENE", args->scene, "Scene file (YAML)")->required();
   cmd->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--ranks", args->ranks,
+                  "MPI ranks of the run (each with --threads): particles, ghosts, memory and time per rank")
+      ->check(CLI::Range(1, 1 << 20));
   cmd->add_option("--spacing-factor", args->spacing_factor, "As for anvil run")->check(CLI::PositiveNumber);
   cmd->add_option("--calibration", args->calibration, "Wall seconds of timed steps on the sample (default 0.5)")
       ->check(CLI::PositiveNumber);
@@ -70,7 +74,18 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                                 {"output_bytes", e.output_bytes},
                                 {"output_bytes_uncompressed", e.output_bytes_uncompressed},
                                 {"predicted_wall_seconds", e.predicted_wall_seconds}};
-      fmt::print("{}\n", j.dump());
+      nlohmann::json out = j;
+      if (args->ranks > 1) {
+        const run::RankEstimate r = run::estimate_ranks(e, args->ranks);
+        out["ranks"] = {{"ranks", r.ranks},
+                        {"particles_per_rank", r.particles_per_rank},
+                        {"ghosts_per_rank", r.ghosts_per_rank},
+                        {"halo_share", r.halo_share},
+                        {"memory_bytes_per_rank", r.memory_bytes_per_rank},
+                        {"seconds_per_step", r.seconds_per_step},
+                        {"predicted_wall_seconds", r.predicted_wall_seconds}};
+      }
+      fmt::print("{}\n", out.dump());
     } else {
       fmt::print("scene                    {}\n", e.scene_name);
       fmt::print("particles                {:.4g} (shape volumes over spacing^{})\n", e.particles, e.dimension);
@@ -93,8 +108,20 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                  e.frames, e.seconds_per_frame, e.frame_bytes / 1e6, e.frame_bytes_uncompressed / 1e6,
                  e.output_bytes / 1e9, e.output_bytes_uncompressed / 1e9);
       fmt::print("predicted wall time      {:.1f} s\n", e.predicted_wall_seconds);
+      if (args->ranks > 1) {
+        const run::RankEstimate r = run::estimate_ranks(e, args->ranks);
+        fmt::print("over {} ranks (each with these threads; docs/distributed.md):\n", r.ranks);
+        fmt::print("  particles per rank     {:.4g}, and {:.4g} ghosts ({:.1f} % halo)\n", r.particles_per_rank,
+                   r.ghosts_per_rank, 100 * r.halo_share);
+        fmt::print("  peak memory per rank   {:.4g} MB\n", r.memory_bytes_per_rank / 1e6);
+        fmt::print("  cost per step          {:.4g} s\n", r.seconds_per_step);
+        fmt::print("  predicted wall time    {:.1f} s\n", r.predicted_wall_seconds);
+      }
     }
-    exit_code = fits_memory(e, budget, args->spacing_factor) ? exit_ok : exit_bad_input;
+    // Over several ranks: whether one rank fits in this machine's memory.
+    run::Estimate per_rank = e;
+    if (args->ranks > 1) per_rank.memory_bytes = run::estimate_ranks(e, args->ranks).memory_bytes_per_rank;
+    exit_code = fits_memory(per_rank, budget, args->spacing_factor) ? exit_ok : exit_bad_input;
   });
 }
 

@@ -97,6 +97,23 @@ d = json.load(open('$work/taylor-3/summary.json'))['distributed']
 assert d['rebalances'] >= 1, f'the Taylor bar on 3 ranks was never re-partitioned: {d}'
 print('taylor on 3 ranks: re-partitioned', d['rebalances'], 'times, same frames')"
 
+# anvil estimate --ranks 3 against the 3-rank Taylor bar: the same particles per rank, and
+# the halo share of its model (the bodies as a cube cut into cubes) within a factor 3 of the
+# measured one (the bar is slender: its cuts are smaller than a cube's).
+"$anvil" estimate "$src/cases/validation/taylor_copper_190.yaml" --spacing-factor 2 --ranks 3 --threads 1 --json \
+  >"$work/estimate.json" || fail "anvil estimate --ranks 3 failed"
+python3 - "$work/estimate.json" "$work/taylor-3/summary.json" <<'PY'
+import json, sys
+e, s = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+r, d = e["ranks"], s["distributed"]
+assert r["ranks"] == 3 and abs(r["particles_per_rank"] * 3 - e["particles"]) < 1e-6 * e["particles"], r
+assert abs(e["particles"] - s["particles"]) <= 0.02 * s["particles"], (e["particles"], s["particles"])
+ratio = r["halo_share"] / d["halo_share"]
+assert 1 / 3 <= ratio <= 3, f"estimated halo share {r['halo_share']:.3f}, measured {d['halo_share']:.3f}"
+assert r["memory_bytes_per_rank"] < e["memory_bytes"] and r["seconds_per_step"] < e["seconds_per_step"], r
+print(f"estimate --ranks 3: halo share {r['halo_share']:.3f} against {d['halo_share']:.3f} measured")
+PY
+
 # Two threads per rank.
 ranks 2 "$anvil" run "$src/cases/plate_wave.yaml" --threads 2 --out "$work/threads" >"$work/threads.log" 2>&1 \
   || { cat "$work/threads.log"; fail "plate_wave on 2 ranks x 2 threads failed"; }

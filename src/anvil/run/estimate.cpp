@@ -66,6 +66,7 @@ struct Sample {
   double state_bytes = 0;        // the solver's particle arrays, what a checkpoint holds
   double pair_bytes = 0;         // its neighbour pair slots
   double neighbours = 0;         // lattice estimate, weighted by the particles
+  double reach_over_spacing = 0; // the largest candidate radius, in its body's spacings
 };
 
 // Writes frames of the solver's present state (at least `min_frames`, and for at least
@@ -132,6 +133,8 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
       s.body_particles.push_back(n);
       s.particles += n;
       weighted += n * lattice_neighbours(sc.config.dimension, b.h_over_spacing);
+      // The neighbour list's candidate radius: the support 2 h plus the skin 0.2 h (solver.cpp).
+      s.reach_over_spacing = std::max(s.reach_over_spacing, 2.2 * b.h_over_spacing);
     }
     s.neighbours = s.particles > 0 ? weighted / s.particles : 0;
     double t0 = solver->time();
@@ -215,6 +218,7 @@ Estimate estimate_scene(const std::filesystem::path& scene_file, const scene::Ov
   for (std::size_t b = 0; b < plan.bodies.size(); ++b)
     e.particles += f_large == 1.0 || plan.bodies[b].mesh ? large.body_particles.at(b) * scale : plan.bodies[b].particles;
   e.neighbours_per_particle = large.neighbours;
+  e.reach_over_spacing = large.reach_over_spacing;
   const double n = e.particles, n2 = large.particles;
   // y(n) on the line through the two samples (its slope not below `floor`), or through the
   // larger one and the origin.
@@ -265,6 +269,32 @@ Estimate estimate_scene(const std::filesystem::path& scene_file, const scene::Ov
   e.predicted_wall_seconds = e.setup_seconds + static_cast<double>(e.steps) * e.seconds_per_step +
                              static_cast<double>(e.frames) * e.seconds_per_frame;
   return e;
+}
+
+RankEstimate estimate_ranks(const Estimate& e, int ranks) {
+  RankEstimate r;
+  r.ranks = std::max(1, ranks);
+  const double n = e.particles, N = r.ranks, d = e.dimension;
+  r.particles_per_rank = n / N;
+  // The bodies as one cube of side S spacings, RCB's parts as N cubes: the cuts are
+  // d (N^(1/d) - 1) faces of S^(d-1) each, and both sides of a cut hold a layer of the reach's
+  // width as ghosts.
+  const double side = std::pow(n, 1.0 / d);
+  const double cuts = d * (std::pow(N, 1.0 / d) - 1.0) * std::pow(side, d - 1.0);
+  r.ghosts_per_rank = std::min(n - n / N, 2.0 * e.reach_over_spacing * cuts / N);
+  r.halo_share = r.ghosts_per_rank / std::max(1.0, r.particles_per_rank);
+  // What each particle costs in memory, less the scene's placement (a position and a volume,
+  // 32 bytes), which every rank keeps for all particles.
+  constexpr double placement = 32.0;
+  const double fixed = e.memory_bytes - n * e.memory_per_particle;
+  r.memory_bytes_per_rank = fixed + (r.particles_per_rank + r.ghosts_per_rank) * (e.memory_per_particle - placement) +
+                            n * placement;
+  r.seconds_per_step = e.seconds_per_step / N + r.ghosts_per_rank * ghost_seconds_per_step;
+  // Every rank places all particles and builds its solver (the setup is not shared); the
+  // frames are gathered and written by rank 0.
+  r.predicted_wall_seconds = e.setup_seconds + static_cast<double>(e.steps) * r.seconds_per_step +
+                             static_cast<double>(e.frames) * e.seconds_per_frame;
+  return r;
 }
 
 namespace {

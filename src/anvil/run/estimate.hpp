@@ -24,6 +24,7 @@ struct Estimate {
   double sample_particles = 0;         // of the larger sample
   double sample_spacing_factor = 1;    // its spacing over the scene's (1: the scene itself)
   double neighbours_per_particle = 0;  // of an interior particle on the initial lattice
+  double reach_over_spacing = 0;       // the neighbour candidates' radius over the spacing
   double first_dt = 0;                 // s
   double end_time = 0;                 // s
   std::int64_t steps = 0;              // end_time / (mean dt of the calibration steps)
@@ -61,6 +62,28 @@ struct EstimateOptions {
   // larger sample.
   double sample_particles = 2e4;
 };
+
+// A run over `ranks` MPI processes (docs/distributed.md), from the one-process estimate: the
+// particles each rank owns, the ghosts it holds (a model: the bodies as one cube, the ranks'
+// parts as equal cubes, a layer of the candidate radius on both sides of every cut; the
+// halo share then falls as (particles per rank)^(-1/d)), its peak memory (its particles and
+// ghosts, plus the scene's placement of all particles, which every rank keeps), and the
+// time per step with the estimate's threads per rank: its share of the work plus the
+// refresh of its ghosts.
+struct RankEstimate {
+  int ranks = 1;
+  double particles_per_rank = 0;
+  double ghosts_per_rank = 0;
+  double halo_share = 0;  // ghosts over owned particles
+  double memory_bytes_per_rank = 0;
+  double seconds_per_step = 0;
+  double predicted_wall_seconds = 0;
+};
+// The wall time a ghost adds to a step: the refresh of its fields before the stages that
+// read them (about 700 bytes a step in the Taylor scheme) and its share of the build,
+// measured on a 3-D Taylor bar over 2 ranks (docs/performance.md, Distributed runs).
+inline constexpr double ghost_seconds_per_step = 5e-6;
+RankEstimate estimate_ranks(const Estimate& e, int ranks);
 
 // Throws scene::InputError for a scene load_scene would refuse.
 Estimate estimate_scene(const std::filesystem::path& scene_file, const scene::Overrides& overrides,
