@@ -4,3 +4,16 @@ add_test(NAME anvil_distributed_runs_are_bit_identical
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/distributed_runs.sh ${ANVIL_MPIEXEC} $<TARGET_FILE:anvil>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/distributed_runs)
 set_tests_properties(anvil_distributed_runs_are_bit_identical PROPERTIES TIMEOUT 600 LABELS mpi)
+
+# The real client on a distributed run: case 3.1 over 3 ranks opened by ParaView's pvpython
+# (tools/render --check), which checks the particle count, the fields and the target, and
+# renders the last frame.
+find_program(ANVIL_XVFB_RUN xvfb-run)
+find_program(ANVIL_PVPYTHON pvpython)
+if(ANVIL_XVFB_RUN AND ANVIL_PVPYTHON)
+  set(run_dir ${CMAKE_CURRENT_BINARY_DIR}/plate_wave_3_ranks)
+  add_test(NAME pvpython_reads_a_3_rank_run
+    COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+      bash -c "set -e; rm -rf '${run_dir}'; '${ANVIL_MPIEXEC}' --oversubscribe -np 3 '$<TARGET_FILE:anvil>' run '${PROJECT_SOURCE_DIR}/cases/plate_wave.yaml' --out '${run_dir}' --end-time 20e-6 --threads 1 >/dev/null; python3 -c \"import json,sys; assert json.load(open(sys.argv[1]))['distributed']['ranks'] == 3\" '${run_dir}/summary.json'; '${PROJECT_SOURCE_DIR}/tools/render' '${run_dir}' --check --expect-particles $(python3 -c \"import json,sys; print(json.load(open(sys.argv[1]))['particles'])\" '${run_dir}/summary.json') --expect-fields velocity,density,pressure,von_mises,stress,plastic_strain,boundary,contact_force --expect-targets 1 --out '${run_dir}/last.png'")
+  set_tests_properties(pvpython_reads_a_3_rank_run PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 300 LABELS mpi)
+endif()
