@@ -174,12 +174,12 @@ class SphSolver final : public Solver {
   double max_penetration() const override { return max_penetration_; }
 
   void write_state(output::CheckpointWriter& out) const override {
-    if (comm_.distributed()) throw std::runtime_error("checkpoints of a run over several ranks are not written yet");
+    if (comm_.distributed()) return const_cast<SphSolver*>(this)->write_distributed(out);
     const_cast<SphSolver*>(this)->persist(out);  // given a writer, persist only reads
     for (const auto& m : modules_) m->save(out);
   }
   void read_state(output::CheckpointReader& in) override {
-    if (comm_.distributed()) throw std::runtime_error("a run over several ranks cannot resume a checkpoint yet");
+    if (comm_.distributed()) return read_distributed(in);
     persist(in);
     for (auto& m : modules_) m->load(in);
     // ---- neighbour-list state: what is rebuilt from restored data rather than stored ----
@@ -204,12 +204,18 @@ class SphSolver final : public Solver {
   template <class Archive>
   void persist(Archive& ar) {
     p_.for_each_array([&ar](const auto& name, auto& a) { ar.fixed_array(fmt::format("solver.particles.{}", name), a); });
+    persist_scalars(ar, state_.reactions, state_.max_penetration);
+  }
+  // What persist keeps besides the particle arrays; the reactions and the penetration are
+  // the step's reports (of all ranks, in a distributed run).
+  template <class Archive>
+  void persist_scalars(Archive& ar, std::vector<TargetReaction>& reactions, double& max_penetration) {
     ar.value("solver.time", state_.time);
     ar.value("solver.dt", state_.dt);
     ar.value("solver.steps", state_.steps);
-    ar.members("solver.reaction_force", state_.reactions, &TargetReaction::force);
-    ar.members("solver.reaction_moment", state_.reactions, &TargetReaction::moment);
-    ar.value("solver.max_penetration", state_.max_penetration);
+    ar.members("solver.reaction_force", reactions, &TargetReaction::force);
+    ar.members("solver.reaction_moment", reactions, &TargetReaction::moment);
+    ar.value("solver.max_penetration", max_penetration);
     ar.value("solver.friction_power", state_.friction_power);
     ar.value("solver.plastic_work_step", state_.plastic_work_step);
     ledger_->persist(ar);
@@ -352,23 +358,117 @@ class SphSolver final : public Solver {
   }
 
   // ---- distributed runs (parallel/halo.hpp) -----------------------------------------------
+  // A checkpoint of a distributed run holds what one process's does, the particle arrays of
+  // all ranks gathered on rank 0 in the scene's order: any number of ranks (or one process)
+  // can resume it. Every rank calls this; `out` writes the file on rank 0 only (elsewhere it
+  // is never finished). The kernel correction's fallback flags are left out (its module's
+  // save): they are recomputed at every evaluation before anything reads them.
+  void write_distributed(output::CheckpointWriter& out) {
+    parallel::Bytes ids;
+    parallel::append(ids, p_.id.data(), p_.owned);
+    const std::vector<parallel::Bytes> all_ids = comm_.gather(ids);
+    std::vector<std::vector<int>> id_of(all_ids.size());
+    for (std::size_t r = 0; r < all_ids.size(); ++r) {
+      id_of[r].resize(all_ids[r].size() / sizeof(int));
+      parallel::Reader(all_ids[r]).read(id_of[r].data(), id_of[r].size());
+    }
+    p_.for_each_array([&](const auto& name, auto& a) {
+      using T = typename std::decay_t<decltype(a)>::value_type;
+      if (a.size() < p_.owned)
+        throw std::logic_error(fmt::format("checkpoint: the particle array '{}' has {} values for {} particles", name,
+                                           a.size(), p_.owned));
+      parallel::Bytes mine;
+      parallel::append(mine, a.data(), p_.owned);
+      const std::vector<parallel::Bytes> all = comm_.gather(mine);
+      if (!comm_.root()) return;
+      std::vector<T> full(total_particles_);
+      for (std::size_t r = 0; r < all.size(); ++r) {
+        std::vector<T> part(id_of[r].size());
+        parallel::Reader(all[r]).read(part.data(), part.size());
+        for (std::size_t k = 0; k < part.size(); ++k) full[static_cast<std::size_t>(id_of[r][k])] = part[k];
+      }
+      out.fixed_array(fmt::format("solver.particles.{}", name), full);
+    });
+    if (!comm_.root()) return;
+    persist_scalars(out, reactions_, max_penetration_);
+    for (const auto& m : modules_) m->save(out);
+  }
+
+  // Every rank reads the whole checkpoint and keeps the particles a partition of their saved
+  // positions gives it; the ghosts and the list are then made from the positions at the last
+  // build, as after any build.
+  void read_distributed(output::CheckpointReader& in) {
+    halo_->drop();
+    const std::size_t n = total_particles_;
+    using Vec = typename Particles<Dim>::Vec;
+    std::vector<Vec> x(n);
+    std::vector<int> id(n), body(n);
+    in.fixed_array("solver.particles.x", x);
+    in.fixed_array("solver.particles.id", id);
+    in.fixed_array("solver.particles.body", body);
+    std::vector<Vec3> at(n, Vec3::Zero());
+    for (std::size_t k = 0; k < n; ++k) at[k] = embed_point(x[k]);
+    const std::vector<int> owner = owners_of(at);
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < n; ++k)
+      if (owner[k] == comm_.rank()) mine.push_back(k);
+    std::sort(mine.begin(), mine.end(), [&](std::size_t a, std::size_t b) {
+      return body[a] != body[b] ? body[a] < body[b] : id[a] < id[b];
+    });
+    p_.for_each_array([&](const auto& name, auto& a) {
+      using T = typename std::decay_t<decltype(a)>::value_type;
+      const auto keep = [&](const std::vector<T>& full) {
+        a.resize(mine.size());
+        for (std::size_t q = 0; q < mine.size(); ++q) a[q] = full[mine[q]];
+      };
+      if constexpr (std::is_same_v<T, Vec>) {
+        if (std::string_view(name) == "x") return keep(x);
+      }
+      if constexpr (std::is_same_v<T, int>) {
+        if (std::string_view(name) == "id") return keep(id);
+        if (std::string_view(name) == "body") return keep(body);
+      }
+      std::vector<T> full(n);
+      in.fixed_array(fmt::format("solver.particles.{}", name), full);
+      keep(full);
+    });
+    p_.owned = mine.size();
+    std::size_t i = 0;
+    for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
+      p_.bodies[b].begin = i;
+      while (i < p_.owned && p_.body[i] == static_cast<int>(b)) ++i;
+      p_.bodies[b].end = i;
+    }
+    persist_scalars(in, reactions_, max_penetration_);
+    for (auto& m : modules_) m->load(in);
+    rk_.fallback.assign(p_.owned, 0);
+    const int builds = builds_since_reorder_;
+    halo_->make(support_ * h_max_ + skin());
+    rebuild_neighbours();
+    builds_since_reorder_ = builds;
+  }
+
   // The rank of each of the scene's n particles: Zoltan's partition of their positions, each
   // rank partitioning a slice of the scene's order (one process: all its own).
   std::vector<int> initial_owners(std::size_t n) const {
     if (!comm_.distributed()) return std::vector<int>(n, 0);
+    std::vector<Vec3> at;
+    at.reserve(n);
+    for (const auto& body : cfg_.bodies) at.insert(at.end(), body.positions.begin(), body.positions.end());
+    return owners_of(at);
+  }
+  // The rank of each of the points (every rank passes all of them, in one order): each rank
+  // hands Zoltan a slice, and the slices' answers are shared.
+  std::vector<int> owners_of(const std::vector<Vec3>& at) const {
+    const std::size_t n = at.size();
     const auto ranks = static_cast<std::size_t>(comm_.size()), r = static_cast<std::size_t>(comm_.rank());
     const std::size_t begin = n * r / ranks, end = n * (r + 1) / ranks;
     std::vector<double> xyz;
     std::vector<std::uint32_t> gid;
-    std::size_t index = 0;
-    for (const auto& body : cfg_.bodies)
-      for (const auto& x : body.positions) {
-        if (index >= begin && index < end) {
-          xyz.insert(xyz.end(), {x.x(), x.y(), x.z()});
-          gid.push_back(static_cast<std::uint32_t>(index));
-        }
-        ++index;
-      }
+    for (std::size_t k = begin; k < end; ++k) {
+      xyz.insert(xyz.end(), {at[k].x(), at[k].y(), at[k].z()});
+      gid.push_back(static_cast<std::uint32_t>(k));
+    }
     const std::vector<int> mine = parallel::partition(comm_, xyz, gid);
     parallel::Bytes packed;
     parallel::append(packed, mine.data(), mine.size());

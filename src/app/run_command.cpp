@@ -112,8 +112,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       try {
         const run::Invocation inv = run::read_invocation(args->resume);
         resumed = Resumed{inv.scene_file.string(), inv.overrides, inv.threads};
-      } catch (const output::CheckpointError& e) {
-        fmt::print(stderr, "anvil run --resume: {}\n", e.what());
+      } catch (const output::CheckpointError& e) {  // every rank reads the same file
+        if (parallel::world().root()) fmt::print(stderr, "anvil run --resume: {}\n", e.what());
         exit_code = exit_bad_input;
         return;
       }
@@ -132,7 +132,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     int threads = args->threads;
     if (resumed && resumed->threads > 0) {
       if (threads == 0) threads = resumed->threads;
-      if (threads != resumed->threads)
+      if (threads != resumed->threads && parallel::world().root())
         fmt::print(stderr,
                    "anvil run --resume: the run used {} threads, this part {}: the results will not "
                    "be bit-identical to an uninterrupted run (they are with --threads {})\n",
@@ -171,15 +171,6 @@ void add_run_command(CLI::App& app, int& exit_code) {
     // Every rank of a distributed run has read the same scene and judged it alike: rank 0
     // speaks for all.
     const parallel::Comm& comm = parallel::world();
-    if (comm.distributed() && (resumed || s.output.checkpoint.enabled())) {
-      if (comm.root())
-        fmt::print(stderr,
-                   "anvil run: checkpoints and --resume are not available in a run over {} ranks yet: "
-                   "run {} without mpirun, or without output.checkpoint and --checkpoint-*\n",
-                   comm.size(), scene_file);
-      exit_code = exit_bad_input;
-      return;
-    }
     options.resume = resumed.has_value();
     options.invocation = run::Invocation{scene_file, overrides, threads};
     options.stop = &interrupted;
@@ -207,8 +198,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
     };
     try {
       r = run::run_scene(s, options);
-    } catch (const output::CheckpointError& e) {
-      fmt::print(stderr, "anvil run --resume: {}\n", e.what());
+    } catch (const output::CheckpointError& e) {  // reading it (every rank) or writing it (rank 0)
+      if (comm.root()) fmt::print(stderr, "anvil run --resume: {}\n", e.what());
       exit_code = stop_all(exit_bad_input);
       return;
     } catch (const output::OutputError& e) {

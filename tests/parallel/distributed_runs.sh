@@ -135,11 +135,30 @@ set -e
 [ "$code" -eq 2 ] || { cat "$work/missing.log"; fail "a missing scene on 3 ranks exited $code, not 2"; }
 [ "$(grep -c 'no_such_scene.yaml' "$work/missing.log")" -eq 1 ] || { cat "$work/missing.log"; fail "the missing scene is not named once"; }
 
-# Not yet available over several ranks: refused with exit 2 and the reason.
-set +e
-ranks 2 "$anvil" run "$src/cases/plate_wave.yaml" --checkpoint-interval 1e-5 --out "$work/checkpoint" >"$work/checkpoint.log" 2>&1
-code=$?
-set -e
-[ "$code" -eq 2 ] && grep -q "checkpoints and --resume are not available" "$work/checkpoint.log" \
-  || { cat "$work/checkpoint.log"; fail "checkpoints on 2 ranks were not refused (exit $code)"; }
 echo "failures: exit 3 and 2 on every rank, one message each"
+
+# Checkpoints: a 2-rank run killed with -9 after its checkpoint at 25 us and resumed on 3
+# ranks gives the one-process run's frames (the checkpoint holds every particle in the
+# scene's order, so any number of ranks resumes it).
+options=(--threads 1 --end-time 80e-6 --checkpoint-interval 25e-6)
+"$anvil" run "$src/cases/plate_wave.yaml" --out "$work/resume-ref" "${options[@]}" >"$work/resume-ref.log" 2>&1 \
+  || { cat "$work/resume-ref.log"; fail "the one-process run with checkpoints failed"; }
+# In a session of its own, so that the kill takes mpirun and its ranks together.
+setsid "$mpirun" --oversubscribe -np 2 "$anvil" run "$src/cases/plate_wave.yaml" --out "$work/resume" "${options[@]}" \
+  >"$work/resume-killed.log" 2>&1 &
+pid=$!
+rows() { if [ -f "$work/resume/history.csv" ]; then wc -l <"$work/resume/history.csv"; else echo 0; fi; }
+for _ in $(seq 1 3000); do
+  [ -f "$work/resume/checkpoint.bin" ] && [ "$(rows)" -ge 5 ] && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.01
+done
+kill -9 -- "-$pid" 2>/dev/null || fail "the 2-rank run ended before it could be killed"
+wait "$pid" 2>/dev/null || true
+for _ in $(seq 1 200); do pgrep -s "$pid" >/dev/null || break; sleep 0.05; done
+pgrep -s "$pid" >/dev/null && fail "ranks of the killed run are still running"
+[ -f "$work/resume/summary.json" ] && fail "a killed run has no summary yet"
+ranks 3 "$anvil" run --resume "$work/resume" >"$work/resume.log" 2>&1 || { cat "$work/resume.log"; fail "the resume on 3 ranks failed"; }
+grep -q "resumed from the checkpoint at step" "$work/resume.log" || fail "the resume does not say where it started"
+compare plate_wave_resumed "$work/resume-ref" "$work/resume" 3
+echo "resume: a 2-rank run's checkpoint resumed on 3 ranks, the one-process frames"

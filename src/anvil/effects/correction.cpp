@@ -31,8 +31,10 @@ class CorrectionModule final : public Effect<Dim> {
   std::vector<std::pair<std::string, std::size_t>> memory() const override {
     return {{"kernel correction", s_.rk.bytes()}};
   }
-  // The fallback flags are an output, so they carry across a restart; the coefficients are
-  // recomputed every step.
+  // The fallback flags are an output, so they carry across a restart of one process; the
+  // coefficients are recomputed every step. A distributed run's checkpoint (of all ranks'
+  // particles, written by rank 0) leaves the flags out: every evaluation recomputes them
+  // before a frame shows them.
   void save(output::CheckpointWriter& out) const override { persist(out); }
   void load(output::CheckpointReader& in) override { persist(in); }
 
@@ -40,7 +42,7 @@ class CorrectionModule final : public Effect<Dim> {
   template <class Archive>
   void persist(Archive& ar) const {
     auto& rk = const_cast<CorrectionCoefficients<Dim>&>(s_.rk);  // a writer only reads
-    ar.fixed_array("solver.correction_fallback", rk.fallback);
+    if (!s_.exchange) ar.fixed_array("solver.correction_fallback", rk.fallback);
     ar.value("solver.correction_fallbacks", rk.fallbacks);
   }
   StepState<Dim>& s_;

@@ -84,11 +84,14 @@ class Halo {
   }
 
   // Sends every owned particle within `reach` of another rank's box there as a ghost, with
-  // all its arrays. The owned particles must have no ghosts yet (drop()).
+  // all its arrays. The boxes are those of the positions at the last list build (x_at_build:
+  // the list is built from them), which are the present ones when a build follows. The
+  // owned particles must have no ghosts yet (drop()).
   void make(double reach) {
     const Timer timer(seconds_);
     const std::size_t n = p_.owned;
-    if (p_.size() != n) throw std::logic_error("halo: ghosts made twice");
+    if (p_.size() != n || p_.x_at_build.size() != n) throw std::logic_error("halo: ghosts made twice, or before a build");
+    const auto& x = p_.x_at_build;
     // Each rank's box around its owned particles.
     std::array<double, 2 * Dim> box;
     for (int d = 0; d < Dim; ++d) {
@@ -97,8 +100,8 @@ class Halo {
     }
     for (std::size_t i = 0; i < n; ++i)
       for (int d = 0; d < Dim; ++d) {
-        box[d] = std::min(box[d], p_.x[i][d]);
-        box[Dim + d] = std::max(box[Dim + d], p_.x[i][d]);
+        box[d] = std::min(box[d], x[i][d]);
+        box[Dim + d] = std::max(box[Dim + d], x[i][d]);
       }
     Bytes mine;
     append(mine, box.data(), box.size());
@@ -111,7 +114,7 @@ class Halo {
       if (!(b[0] <= b[Dim])) continue;  // a rank without particles
       for (std::size_t i = 0; i < n; ++i) {
         bool near = true;
-        for (int d = 0; d < Dim && near; ++d) near = p_.x[i][d] > b[d] - reach && p_.x[i][d] < b[Dim + d] + reach;
+        for (int d = 0; d < Dim && near; ++d) near = x[i][d] > b[d] - reach && x[i][d] < b[Dim + d] + reach;
         if (near) send_[r].push_back(static_cast<std::uint32_t>(i));
       }
     }

@@ -1,8 +1,12 @@
 #include "anvil/run/checkpoint.hpp"
 
+#include "anvil/parallel/comm.hpp"
+
 #include "anvil/output/atomic_file.hpp"
 
 #include <fmt/format.h>
+
+#include <sstream>
 #include <omp.h>
 
 #include <fstream>
@@ -58,6 +62,14 @@ void write_checkpoint(const fs::path& out_dir, const scene::Scene& scene, const 
   const output::CheckpointHeader header{output::checkpoint_format_version,
                                         static_cast<std::uint32_t>(scene.config.dimension),
                                         solver.particle_count(), scene.hash};
+  // A distributed run's other ranks take part in gathering the solver's state on rank 0,
+  // which writes the file: theirs goes nowhere.
+  if (!parallel::world().root()) {
+    std::ostringstream nowhere;
+    output::CheckpointWriter w(nowhere, header, path);
+    solver.write_state(w);
+    return;
+  }
   output::write_atomically(path, [&](const fs::path& temp) {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     output::CheckpointWriter w(out, header, path);

@@ -319,10 +319,12 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   LoopState loop;
   if (options.resume) {
     loop = read_checkpoint(options.out_dir, scene, *solver);
-    if (options.on_resume)
+    if (options.on_resume && writer)
       options.on_resume({solver->time(), config.time.end_time, solver->steps(), solver->dt(), loop.wall_seconds});
-    for (const auto& dir : {options.out_dir, options.out_dir / "frames"}) output::remove_stale_temporaries(dir);
-    prepare_folder(options.out_dir, scene, true);
+    if (writer) {
+      for (const auto& dir : {options.out_dir, options.out_dir / "frames"}) output::remove_stale_temporaries(dir);
+      prepare_folder(options.out_dir, scene, true);
+    }
   } else {
     loop.next_output = scene.output.interval;
     loop.first_dt = solver->dt();
