@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `anvil run` killed with kill -9 after a checkpoint, then `anvil run --resume`, gives the
 # same files byte for byte as the uninterrupted run: every frame, series.pvd, history.csv,
-# scene.resolved.yaml, and summary.json except its wall-clock fields (wall_seconds,
+# scene.resolved.yaml, and summary.json except its wall-clock fields (wall_seconds, stepping_wall_seconds,
 # particle_steps_per_second). Then the ways a resume must be refused, each with exit code 2,
 # a message naming the checkpoint, and the folder left as it was.
 # Usage: resume_run.sh ANVIL SCENE WORK_DIR
@@ -57,7 +57,7 @@ def files(root):
 # The checkpoint is the one file that may differ: it records the wall time spent so far.
 ours, theirs = files(reference), files(resumed)
 assert ours == theirs, f"different files:\n  reference {ours}\n  resumed   {theirs}"
-wall_clock = {"wall_seconds", "particle_steps_per_second"}
+wall_clock = {"wall_seconds", "stepping_wall_seconds", "particle_steps_per_second"}
 compared = 0
 for name in ours:
     a, b = (open(os.path.join(root, name), "rb").read() for root in (reference, resumed))

@@ -415,6 +415,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   const double end = config.time.end_time;
   const double interval = scene.output.interval;
   bool interrupted = false;
+  double stepping_seconds = 0;  // of this part of the run: the steps alone, without output and setup
   std::string failure;
   // Frames land on the output times to within one step: a step is never shortened to hit
   // them exactly, which would change the physics with the output settings. Checkpoints
@@ -426,7 +427,9 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
         interrupted = true;
         break;
       }
+      const auto step_start = clock::now();
       solver->step();
+      stepping_seconds += std::chrono::duration<double>(clock::now() - step_start).count();
       if (guard.due(solver->steps())) guard.check(*solver);
       loop.step_penetration = std::max(loop.step_penetration, solver->max_penetration());
       loop.max_penetration = std::max(loop.max_penetration, solver->max_penetration());
@@ -474,6 +477,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
       {"interrupted", interrupted},
       {"failure", failure.empty() ? nlohmann::json() : nlohmann::json(failure)},
       {"wall_seconds", result.wall_seconds},
+      {"stepping_wall_seconds", stepping_seconds},
       {"particle_steps_per_second",
        result.wall_seconds > 0
            ? static_cast<double>(solver->particle_count()) * static_cast<double>(result.steps) /
