@@ -577,18 +577,15 @@ class SphSolver final : public Solver {
     } else {
       // The grid of the whole scene, so that every rank orders the neighbours alike.
       using List = NeighbourList<Dim>;
-      const auto owned = static_cast<std::ptrdiff_t>(p_.owned);
       typename List::Extent e = List::extent_of(std::span(p_.x_at_build).first(p_.owned), std::span(p_.h).first(p_.owned));
-      if (owned == 0) {
+      if (p_.owned == 0) {  // a rank without particles adds nothing to the box
         e.lo.setConstant(std::numeric_limits<double>::infinity());
         e.hi.setConstant(-std::numeric_limits<double>::infinity());
       }
-      std::span<double> lo(e.lo.data(), Dim), hi(e.hi.data(), Dim);
-      comm_.min(lo);
-      comm_.max(hi);
+      comm_.min(std::span<double>(e.lo.data(), Dim));
+      comm_.max(std::span<double>(e.hi.data(), Dim));
       e.h_max = comm_.max(e.h_max);
       e.count = total_particles_;
-      static_cast<void>(owned);
       nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id, &e});
     }
     ++builds_since_reorder_;

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #if ANVIL_WITH_MPI
 #include <mpi.h>
@@ -24,6 +25,24 @@ int checked_count(std::size_t bytes) {
   if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::length_error("a message between ranks of more than 2 GiB");
   return static_cast<int>(bytes);
+}
+
+// Where each rank's part starts in the concatenation of parts of `counts` bytes, and the total.
+std::pair<std::vector<int>, std::size_t> offsets(const std::vector<int>& counts) {
+  std::vector<int> at(counts.size());
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    at[r] = checked_count(total);
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  return {at, total};
+}
+
+// The concatenation cut back into its parts.
+std::vector<Bytes> split(const Bytes& all, const std::vector<int>& counts, const std::vector<int>& at) {
+  std::vector<Bytes> out(counts.size());
+  for (std::size_t r = 0; r < out.size(); ++r) out[r].assign(all.begin() + at[r], all.begin() + at[r] + counts[r]);
+  return out;
 }
 #endif
 }  // namespace
@@ -70,19 +89,12 @@ std::vector<Bytes> Comm::all_gather(const Bytes& mine) const {
   if (!distributed()) return {mine};
 #if ANVIL_WITH_MPI
   int n = checked_count(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_)), at(static_cast<std::size_t>(size_));
+  std::vector<int> counts(static_cast<std::size_t>(size_));
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, mpi(*this));
-  std::size_t total = 0;
-  for (int r = 0; r < size_; ++r) {
-    at[static_cast<std::size_t>(r)] = checked_count(total);
-    total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
-  }
+  const auto [at, total] = offsets(counts);
   Bytes all(total);
   MPI_Allgatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, mpi(*this));
-  std::vector<Bytes> out(static_cast<std::size_t>(size_));
-  for (std::size_t r = 0; r < out.size(); ++r)
-    out[r].assign(all.begin() + at[r], all.begin() + at[r] + counts[r]);
-  return out;
+  return split(all, counts, at);
 #else
   return {mine};
 #endif
@@ -92,21 +104,13 @@ std::vector<Bytes> Comm::gather(const Bytes& mine) const {
   if (!distributed()) return {mine};
 #if ANVIL_WITH_MPI
   int n = checked_count(mine.size());
-  std::vector<int> counts(static_cast<std::size_t>(size_)), at(static_cast<std::size_t>(size_));
+  std::vector<int> counts(static_cast<std::size_t>(size_));  // on rank 0; zeros elsewhere
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, mpi(*this));
-  std::size_t total = 0;
-  for (int r = 0; r < size_ && root(); ++r) {
-    at[static_cast<std::size_t>(r)] = checked_count(total);
-    total += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
-  }
+  const auto [at, total] = offsets(counts);
   Bytes all(total);
   MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, 0, mpi(*this));
-  std::vector<Bytes> out;
-  if (!root()) return out;
-  out.resize(static_cast<std::size_t>(size_));
-  for (std::size_t r = 0; r < out.size(); ++r)
-    out[r].assign(all.begin() + at[r], all.begin() + at[r] + counts[r]);
-  return out;
+  if (!root()) return {};
+  return split(all, counts, at);
 #else
   return {mine};
 #endif
@@ -117,28 +121,18 @@ std::vector<Bytes> Comm::exchange(const std::vector<Bytes>& out) const {
   if (!distributed()) return out;
 #if ANVIL_WITH_MPI
   const auto n = static_cast<std::size_t>(size_);
-  std::vector<int> send(n), recv(n), send_at(n), recv_at(n);
-  std::size_t total_out = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    send[r] = checked_count(out[r].size());
-    send_at[r] = checked_count(total_out);
-    total_out += out[r].size();
-  }
+  std::vector<int> send(n), recv(n);
+  for (std::size_t r = 0; r < n; ++r) send[r] = checked_count(out[r].size());
   MPI_Alltoall(send.data(), 1, MPI_INT, recv.data(), 1, MPI_INT, mpi(*this));
-  std::size_t total_in = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    recv_at[r] = checked_count(total_in);
-    total_in += static_cast<std::size_t>(recv[r]);
-  }
+  const auto [send_at, total_out] = offsets(send);
+  const auto [recv_at, total_in] = offsets(recv);
   Bytes flat;
   flat.reserve(total_out);
   for (const auto& b : out) flat.insert(flat.end(), b.begin(), b.end());
   Bytes in(total_in);
   MPI_Alltoallv(flat.data(), send.data(), send_at.data(), MPI_BYTE, in.data(), recv.data(), recv_at.data(),
                 MPI_BYTE, mpi(*this));
-  std::vector<Bytes> result(n);
-  for (std::size_t r = 0; r < n; ++r) result[r].assign(in.begin() + recv_at[r], in.begin() + recv_at[r] + recv[r]);
-  return result;
+  return split(in, recv, recv_at);
 #else
   return out;
 #endif
