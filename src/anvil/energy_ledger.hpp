@@ -12,6 +12,7 @@
 // rest pushed by a moving target still has a meaningful scale.
 
 #include "anvil/effects/effect.hpp"
+#include "anvil/exact_sum.hpp"
 #include "anvil/parallel/comm.hpp"
 #include "anvil/solver.hpp"
 
@@ -64,7 +65,7 @@ class EnergyLedger {
     energy_.viscous_dissipation += half * (last_.viscous + now.viscous);
     body_force_work_ += half * (last_.body_force + now.body_force);
     if (body_forces_) energy_.body_force_work = body_force_work_;
-    energy_.plastic_work += comm_.sum(plastic_work_step);
+    energy_.plastic_work += plastic_work_step;
     internal_work_ += half * (last_.internal + now.internal);
     last_ = now;
     energy_.kinetic = kinetic();
@@ -102,42 +103,42 @@ class EnergyLedger {
   }
 
  private:
+  // The sums over the particles are exact (exact_sum.hpp) and over all ranks: the same bits
+  // for any thread and rank count. `friction_power` and the modules' powers are so already.
   Powers powers(double friction_power) const {
     const auto& p = p_;
-    double contact = 0, accel = 0, viscous = 0;
+    ExactSum contact, accel, viscous;
     const auto* force = contact_force_;
     const auto* heating = viscous_heating_;
     const auto* scale = mass_scale_;
-#pragma omp parallel for schedule(static) reduction(+ : contact, accel, viscous) if (threaded(p.owned))
+#pragma omp parallel for schedule(static) reduction(exact : contact, accel, viscous) if (threaded(p.owned))
     for (std::size_t i = 0; i < p.owned; ++i) {
-      accel += (scale ? p.m[i] * (*scale)[i] : p.m[i]) * p.v[i].dot(p.a[i]);
-      if (force) contact += (*force)[i].dot(p.v[i]);
-      if (heating) viscous += p.m[i] * (*heating)[i];
+      accel.add((scale ? p.m[i] * (*scale)[i] : p.m[i]) * p.v[i].dot(p.a[i]));
+      if (force) contact.add((*force)[i].dot(p.v[i]));
+      if (heating) viscous.add(p.m[i] * (*heating)[i]);
     }
-    Powers out{.contact = contact, .viscous = viscous, .friction = friction_power};
+    for (auto* s : {&contact, &accel, &viscous}) s->add_over_ranks(comm_);
+    Powers out{.contact = contact.value(), .viscous = viscous.value(), .friction = friction_power};
     for (const auto& m : modules_) m->add_powers(out);
-    if (comm_.distributed()) {
-      std::array<double, 5> all{out.contact, accel, out.viscous, out.friction, out.body_force};
-      comm_.sum(all);
-      out.contact = all[0], accel = all[1], out.viscous = all[2], out.friction = all[3], out.body_force = all[4];
-    }
-    out.internal = -(accel - out.contact - out.body_force);
+    out.internal = -(accel.value() - out.contact - out.body_force);
     return out;
   }
 
   double kinetic() const {
-    double k = 0;
+    ExactSum k;
     const auto* scale = mass_scale_;
-#pragma omp parallel for schedule(static) reduction(+ : k) if (threaded(p_.owned))
+#pragma omp parallel for schedule(static) reduction(exact : k) if (threaded(p_.owned))
     for (std::size_t i = 0; i < p_.owned; ++i)
-      k += 0.5 * (scale ? p_.m[i] * (*scale)[i] : p_.m[i]) * p_.v[i].squaredNorm();
-    return comm_.sum(k);
+      k.add(0.5 * (scale ? p_.m[i] * (*scale)[i] : p_.m[i]) * p_.v[i].squaredNorm());
+    k.add_over_ranks(comm_);
+    return k.value();
   }
   double internal_from_e() const {
-    double u = 0;
-#pragma omp parallel for schedule(static) reduction(+ : u) if (threaded(p_.owned))
-    for (std::size_t i = 0; i < p_.owned; ++i) u += p_.m[i] * p_.e[i];
-    return comm_.sum(u);
+    ExactSum u;
+#pragma omp parallel for schedule(static) reduction(exact : u) if (threaded(p_.owned))
+    for (std::size_t i = 0; i < p_.owned; ++i) u.add(p_.m[i] * p_.e[i]);
+    u.add_over_ranks(comm_);
+    return u.value();
   }
 
   const Particles<Dim>& p_;

@@ -96,7 +96,9 @@ template <int Dim>
 void detect_boundary(Particles<Dim>& p, const NeighbourList<Dim>& nl, double threshold,
                      BoundaryFields out, const std::vector<double>* penetration);
 
-// penalty_contact.cpp, eqs (22)-(27), with optional regularised Coulomb friction.
+// penalty_contact.cpp, eqs (22)-(27), with optional regularised Coulomb friction. The
+// outcome is of all ranks' particles (a distributed run's ranks all call it), its sums exact
+// (exact_sum.hpp): the same bits for any thread and rank count.
 struct ContactOutcome {
   std::vector<TargetReaction> reactions;
   double max_penetration = 0;

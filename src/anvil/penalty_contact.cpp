@@ -1,3 +1,5 @@
+#include "anvil/exact_sum.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/passes.hpp"
 
 #include <omp.h>
@@ -102,12 +104,16 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> cf,
   ContactOutcome out;
   out.reactions.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) out.reactions[t].name = targets[t].name;
-  double max_pen = 0.0, friction_power = 0.0;
+  double max_pen = 0.0;
+  ExactSum friction_power;
+  // Per target the reaction force's and moment's components, exact (exact_sum.hpp): the same
+  // bits whatever the threads' order and the ranks.
+  std::vector<ExactSum> reaction(6 * nt);
   std::size_t queries = 0;
 
-#pragma omp parallel reduction(max : max_pen) reduction(+ : friction_power, queries) if (threaded(p.owned))
+#pragma omp parallel reduction(max : max_pen) reduction(exact : friction_power) reduction(+ : queries) if (threaded(p.owned))
   {
-    std::vector<Vec3> force(nt, Vec3::Zero()), moment(nt, Vec3::Zero());
+    std::vector<ExactSum> mine(6 * nt);
 #pragma omp for schedule(dynamic, 64)
     for (std::size_t i = 0; i < p.owned; ++i) {
       cf.force[i].setZero();
@@ -182,14 +188,17 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> cf,
           if (tt.norm() > cap) tt *= cap / tt.norm();
           (*cf.friction_traction)[i] = tt.template head<Dim>();
           const Vec3 ft = area * tt;
-          friction_power += ft.dot(vrel);
+          friction_power.add(ft.dot(vrel));
           f += ft;
           touching = true;
         }
         cf.force[i] += f.template head<Dim>();
         cf.penetration[i] = std::max(cf.penetration[i], depth);
-        force[t] -= f;
-        moment[t] -= (hit->point - origin[t]).cross(f);
+        const Vec3 m = (hit->point - origin[t]).cross(f);
+        for (int d = 0; d < 3; ++d) {
+          mine[6 * t + static_cast<std::size_t>(d)].add(-f[d]);
+          mine[6 * t + 3 + static_cast<std::size_t>(d)].add(-m[d]);
+        }
       }
       if (allowing) (*cf.allowance)[i] = first ? deepest : std::min(allowance, deepest);
       cf.clearance[i] = clearance;
@@ -200,14 +209,20 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> cf,
       max_pen = std::max(max_pen, cf.penetration[i]);
     }
 #pragma omp critical
-    for (std::size_t t = 0; t < nt; ++t) {
-      out.reactions[t].force += force[t];
-      out.reactions[t].moment += moment[t];
-    }
+    for (std::size_t k = 0; k < reaction.size(); ++k) reaction[k] += mine[k];
   }
+  // Of all ranks: every rank returns the same reports.
+  const parallel::Comm& comm = parallel::world();
+  for (auto& r : reaction) r.add_over_ranks(comm);
+  friction_power.add_over_ranks(comm);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int d = 0; d < 3; ++d) {
+      out.reactions[t].force[d] = reaction[6 * t + static_cast<std::size_t>(d)].value();
+      out.reactions[t].moment[d] = reaction[6 * t + 3 + static_cast<std::size_t>(d)].value();
+    }
   broad.queries = queries;
-  out.max_penetration = max_pen;
-  out.friction_power = friction_power;
+  out.max_penetration = comm.max(max_pen);
+  out.friction_power = friction_power.value();
   return out;
 }
 

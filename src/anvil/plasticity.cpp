@@ -1,4 +1,6 @@
+#include "anvil/exact_sum.hpp"
 #include "anvil/materials/strength.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/passes.hpp"
 
 #include <type_traits>
@@ -9,14 +11,15 @@ namespace anvil {
 // J2 return map after the stress update (method.md section 1): the strength model is chosen
 // once per body. The map accumulates the equivalent plastic strain, its rate (for
 // heating.cpp and the output) and the plastic work V sigma_y dep of the step, which it
-// returns.
+// returns: summed exactly over all ranks' particles (exact_sum.hpp), so every rank returns
+// the same bits.
 template <int Dim>
 double return_map(Particles<Dim>& p, const std::vector<Material>& materials, double dt,
                   PlasticFields plastic, const std::vector<double>* temperature) {
-  double work = 0.0;
+  ExactSum work;
   for_each_plastic_body(p.bodies, materials, [&](const auto& body, const Material& mat, const auto& model) {
-    double body_work = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : body_work) if (threaded(p.owned))
+    ExactSum body_work;
+#pragma omp parallel for schedule(static) reduction(exact : body_work) if (threaded(p.owned))
     for (std::size_t i = body.begin; i < body.end; ++i) {
       const FlowState state{plastic.strain[i], plastic.strain_rate[i],
                             temperature ? (*temperature)[i] : mat.initial_temperature};
@@ -26,11 +29,12 @@ double return_map(Particles<Dim>& p, const std::vector<Material>& materials, dou
       // The work at the stress the return landed on (for Johnson-Cook the flow stress at
       // the step's end state).
       const FlowState after{plastic.strain[i], plastic.strain_rate[i], state.temperature};
-      if (dep > 0.0) body_work += p.m[i] / p.rho[i] * flow_stress(model, after) * dep;
+      if (dep > 0.0) body_work.add(p.m[i] / p.rho[i] * flow_stress(model, after) * dep);
     }
     work += body_work;
   });
-  return work;
+  work.add_over_ranks(parallel::world());
+  return work.value();
 }
 
 template double return_map<2>(Particles<2>&, const std::vector<Material>&, double, PlasticFields,

@@ -71,7 +71,6 @@ class SphSolver final : public Solver {
       if (s.info.evaluation) s.run();
     choose_time_step();
     ledger_->start(state_.friction_power);
-    gather_reports();
   }
   SphSolver(const SphSolver&) = delete;  // the modules and output callbacks point into this object
   SphSolver& operator=(const SphSolver&) = delete;
@@ -86,7 +85,6 @@ class SphSolver final : public Solver {
         s.seconds += process_cpu_seconds() - start;
       }
     }
-    gather_reports();
   }
   void time_stages(bool on) override {
     timing_ = on;
@@ -170,8 +168,8 @@ class SphSolver final : public Solver {
     return d;
   }
   EnergyBalance energy() const override { return ledger_->energy(); }
-  std::vector<TargetReaction> reactions() const override { return reactions_; }
-  double max_penetration() const override { return max_penetration_; }
+  std::vector<TargetReaction> reactions() const override { return state_.reactions; }
+  double max_penetration() const override { return state_.max_penetration; }
 
   void write_state(output::CheckpointWriter& out) const override {
     if (comm_.distributed()) return const_cast<SphSolver*>(this)->write_distributed(out);
@@ -188,7 +186,6 @@ class SphSolver final : public Solver {
     const int builds = builds_since_reorder_;
     rebuild_neighbours();
     builds_since_reorder_ = builds;
-    gather_reports();
   }
 
  private:
@@ -204,18 +201,17 @@ class SphSolver final : public Solver {
   template <class Archive>
   void persist(Archive& ar) {
     p_.for_each_array([&ar](const auto& name, auto& a) { ar.fixed_array(fmt::format("solver.particles.{}", name), a); });
-    persist_scalars(ar, state_.reactions, state_.max_penetration);
+    persist_scalars(ar);
   }
-  // What persist keeps besides the particle arrays; the reactions and the penetration are
-  // the step's reports (of all ranks, in a distributed run).
+  // What persist keeps besides the particle arrays (the same on every rank of a distributed run).
   template <class Archive>
-  void persist_scalars(Archive& ar, std::vector<TargetReaction>& reactions, double& max_penetration) {
+  void persist_scalars(Archive& ar) {
     ar.value("solver.time", state_.time);
     ar.value("solver.dt", state_.dt);
     ar.value("solver.steps", state_.steps);
-    ar.members("solver.reaction_force", reactions, &TargetReaction::force);
-    ar.members("solver.reaction_moment", reactions, &TargetReaction::moment);
-    ar.value("solver.max_penetration", max_penetration);
+    ar.members("solver.reaction_force", state_.reactions, &TargetReaction::force);
+    ar.members("solver.reaction_moment", state_.reactions, &TargetReaction::moment);
+    ar.value("solver.max_penetration", state_.max_penetration);
     ar.value("solver.friction_power", state_.friction_power);
     ar.value("solver.plastic_work_step", state_.plastic_work_step);
     ledger_->persist(ar);
@@ -390,7 +386,7 @@ class SphSolver final : public Solver {
       out.fixed_array(fmt::format("solver.particles.{}", name), full);
     });
     if (!comm_.root()) return;
-    persist_scalars(out, reactions_, max_penetration_);
+    persist_scalars(out);
     for (const auto& m : modules_) m->save(out);
   }
 
@@ -439,7 +435,7 @@ class SphSolver final : public Solver {
       while (i < p_.owned && p_.body[i] == static_cast<int>(b)) ++i;
       p_.bodies[b].end = i;
     }
-    persist_scalars(in, reactions_, max_penetration_);
+    persist_scalars(in);
     for (auto& m : modules_) m->load(in);
     rk_.fallback.assign(p_.owned, 0);
     const int builds = builds_since_reorder_;
@@ -506,24 +502,6 @@ class SphSolver final : public Solver {
     Vec3 out = Vec3::Zero();
     out.template head<Dim>() = x;
     return out;
-  }
-
-  // The reports of the step summed (reactions) or maximised (penetration) over the ranks.
-  void gather_reports() {
-    reactions_ = state_.reactions;
-    max_penetration_ = state_.max_penetration;
-    if (!comm_.distributed()) return;
-    std::vector<double> sums;
-    for (const auto& r : reactions_)
-      for (int d = 0; d < 3; ++d) sums.insert(sums.end(), {r.force[d], r.moment[d]});
-    comm_.sum(sums);
-    std::size_t k = 0;
-    for (auto& r : reactions_)
-      for (int d = 0; d < 3; ++d) {
-        r.force[d] = sums[k++];
-        r.moment[d] = sums[k++];
-      }
-    max_penetration_ = comm_.max(max_penetration_);
   }
 
   // The output fields of all ranks, in the scene's order, on rank 0.
@@ -648,8 +626,6 @@ class SphSolver final : public Solver {
   std::vector<Stage<Dim>> stages_;
   std::unique_ptr<parallel::Halo<Dim>> halo_;  // distributed runs only
   std::size_t rebalances_ = 0;
-  std::vector<TargetReaction> reactions_;  // of all ranks
-  double max_penetration_ = 0;
   bool timing_ = false;
   static constexpr double support_ =
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);

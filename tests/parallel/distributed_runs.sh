@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# A scene over 2 and 3 MPI ranks gives the one-process run's particle frames byte for byte
-# (every field of every particle of every frame: the frames are written in the scene's
-# particle order, so equal bytes are equal arrays), the same series.pvd and the same steps;
-# history.csv's time, step and dt columns are identical and its sums over the ranks
-# (energies, reactions) agree within 1e-12 relative (they are added in another order). The
+# A scene over 2 and 3 MPI ranks gives the one-process run's files byte for byte: every
+# particle frame (every field of every particle: the frames are written in the scene's
+# particle order, so equal bytes are equal arrays), series.pvd and history.csv (its sums over
+# the particles, energies and reactions, are exact, exact_sum.hpp), and summary.json but for
+# the wall clock and the distribution. The
 # paper's three cases, the moving-punch forming case, the start of the closed-die forging
 # (contact spread over the kernel) and a coarse 3-D Taylor bar (which re-partitions its
 # particles on the way); one run with two threads per rank. Then the
@@ -28,42 +28,18 @@ compare() {  # compare NAME REFERENCE_DIR DISTRIBUTED_DIR RANKS
   for f in $frames series.pvd scene.resolved.yaml; do
     cmp -s "$ref/$f" "$run/$f" || fail "$name on $n ranks: $f differs from the one-process run's"
   done
+  for f in history.csv; do
+    cmp -s "$ref/$f" "$run/$f" || fail "$name on $n ranks: $f differs from the one-process run's"
+  done
   python3 - "$ref" "$run" "$n" "$name" <<'PY'
-import csv, json, sys
+import json, sys
 ref, run, n, name = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-a = list(csv.reader(open(f"{ref}/history.csv")))
-b = list(csv.reader(open(f"{run}/history.csv")))
-assert a[0] == b[0] and len(a) == len(b), f"{name}: history.csv columns or rows differ"
-exact = {"time", "step", "dt", "max_penetration"}
-for col, key in enumerate(a[0]):
-    va = [float(r[col]) for r in a[1:]]
-    vb = [float(r[col]) for r in b[1:]]
-    if key in exact:
-        assert va == vb, f"{name} on {n} ranks: history column {key} differs"
-        continue
-    # Sums over the ranks: the same terms added in another order, relative 1e-12 of the
-    # column's largest value. A reaction component is a sum of contact forces that may cancel
-    # (the side force on a symmetric trough): relative to the largest of its target's force
-    # components, and a moment (zero but for round-off on a symmetric part) to that force
-    # times a lever of 1 m, larger than these scenes. The balance error is itself relative
-    # (a difference of energies over the total): 1e-12 absolute.
-    def largest(k):
-        return max(abs(float(r[a[0].index(k)])) for r in a[1:] + b[1:])
-    if key == "energy_balance_error":
-        scale = 1.0
-    elif key[-3:] in ("_fx", "_fy", "_fz", "_mx", "_my", "_mz"):
-        target = key[:-3]
-        scale = max(largest(f"{target}_f{c}") for c in "xyz")
-        if key[-2] == "m":
-            scale = max(scale, max(largest(f"{target}_m{c}") for c in "xyz"))
-    else:
-        scale = largest(key)
-    scale = scale or 1.0
-    worst = max(abs(x - y) for x, y in zip(va, vb)) / scale
-    assert worst <= 1e-12, f"{name} on {n} ranks: history column {key} off by {worst:.2e} relative"
 sa, sb = json.load(open(f"{ref}/summary.json")), json.load(open(f"{run}/summary.json"))
-for key in ("particles", "steps", "end_time", "frames", "bodies"):
-    assert sa[key] == sb[key], f"{name} on {n} ranks: summary '{key}' {sa[key]} vs {sb[key]}"
+# Everything but the wall clock and the distribution itself, to the last bit.
+skip = {"wall_seconds", "stepping_wall_seconds", "particle_steps_per_second", "distributed"}
+for key in sa:
+    if key not in skip:
+        assert sa[key] == sb.get(key), f"{name} on {n} ranks: summary '{key}' {sa[key]} vs {sb.get(key)}"
 d = sb["distributed"]
 assert d["ranks"] == n and d["particles_per_rank_min"] > 0, d
 assert d["particles_per_rank_max"] * n >= sa["particles"], d

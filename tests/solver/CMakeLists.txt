@@ -22,3 +22,4 @@ anvil_add_test(solver_artificial_stress_test SOURCES artificial_stress_test.cpp 
 anvil_add_test(solver_heating_test SOURCES heating_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_pressure_test SOURCES pressure_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_isa_test SOURCES isa_test.cpp LIBS anvil::solver)
+anvil_add_test(solver_exact_sum_test SOURCES exact_sum_test.cpp LIBS anvil::solver)

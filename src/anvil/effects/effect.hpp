@@ -41,7 +41,7 @@ struct StepState {
   CorrectionCoefficients<Dim>& rk;
   double time = 0, dt = 0;
   std::int64_t steps = 0;
-  // Reported by the effects at each evaluation.
+  // Reported by the effects at each evaluation, of all ranks' particles.
   std::vector<TargetReaction> reactions;
   double max_penetration = 0;
   double friction_power = 0;   // W, sum f_t . (v_i - v_surface)

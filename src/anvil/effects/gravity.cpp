@@ -4,6 +4,8 @@
 // the balance holds for a falling body.
 
 #include "anvil/effects/effect.hpp"
+#include "anvil/exact_sum.hpp"
+#include "anvil/parallel/comm.hpp"
 #include "anvil/rules.hpp"
 #include "anvil/scene/strict_yaml.hpp"
 
@@ -27,10 +29,11 @@ class GravityModule final : public Effect<Dim> {
   }
   void add_powers(Powers& powers) const override {
     const Particles<Dim>& p = s_.p;
-    double power = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : power) if (threaded(p.owned))
-    for (std::size_t i = 0; i < p.owned; ++i) power += p.m[i] * g_.dot(p.v[i]);
-    powers.body_force += power;
+    ExactSum power;  // over all ranks, in any order the same bits (exact_sum.hpp)
+#pragma omp parallel for schedule(static) reduction(exact : power) if (threaded(p.owned))
+    for (std::size_t i = 0; i < p.owned; ++i) power.add(p.m[i] * g_.dot(p.v[i]));
+    power.add_over_ranks(parallel::world());
+    powers.body_force += power.value();
   }
 
  private:

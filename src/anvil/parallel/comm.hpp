@@ -80,8 +80,10 @@ bool launched_by_mpi();
 // Byte packing for the messages: trivially copyable values appended to and read from Bytes.
 template <class T>
 void append(Bytes& out, const T* values, std::size_t count) {
-  const auto* b = reinterpret_cast<const std::byte*>(values);
-  out.insert(out.end(), b, b + count * sizeof(T));
+  if (count == 0) return;
+  const std::size_t at = out.size();
+  out.resize(at + count * sizeof(T));
+  std::memcpy(out.data() + at, static_cast<const void*>(values), count * sizeof(T));
 }
 template <class T>
 void append(Bytes& out, const T& value) {
