@@ -356,9 +356,8 @@ class SphSolver final : public Solver {
   // ---- distributed runs (parallel/halo.hpp) -----------------------------------------------
   // A checkpoint of a distributed run holds what one process's does, the particle arrays of
   // all ranks gathered on rank 0 in the scene's order: any number of ranks (or one process)
-  // can resume it. Every rank calls this; `out` writes the file on rank 0 only (elsewhere it
-  // is never finished). The kernel correction's fallback flags are left out (its module's
-  // save): they are recomputed at every evaluation before anything reads them.
+  // can resume it, and a distributed run resumes one process's. Every rank calls this; `out`
+  // writes the file on rank 0 only (elsewhere it is never finished).
   void write_distributed(output::CheckpointWriter& out) {
     parallel::Bytes ids;
     parallel::append(ids, p_.id.data(), p_.owned);
@@ -368,11 +367,10 @@ class SphSolver final : public Solver {
       id_of[r].resize(all_ids[r].size() / sizeof(int));
       parallel::Reader(all_ids[r]).read(id_of[r].data(), id_of[r].size());
     }
-    p_.for_each_array([&](const auto& name, auto& a) {
+    const auto gather = [&](const std::string& entry, const auto& a) {
       using T = typename std::decay_t<decltype(a)>::value_type;
       if (a.size() < p_.owned)
-        throw std::logic_error(fmt::format("checkpoint: the particle array '{}' has {} values for {} particles", name,
-                                           a.size(), p_.owned));
+        throw std::logic_error(fmt::format("checkpoint: '{}' has {} values for {} particles", entry, a.size(), p_.owned));
       parallel::Bytes mine;
       parallel::append(mine, a.data(), p_.owned);
       const std::vector<parallel::Bytes> all = comm_.gather(mine);
@@ -383,8 +381,12 @@ class SphSolver final : public Solver {
         parallel::Reader(all[r]).read(part.data(), part.size());
         for (std::size_t k = 0; k < part.size(); ++k) full[static_cast<std::size_t>(id_of[r][k])] = part[k];
       }
-      out.fixed_array(fmt::format("solver.particles.{}", name), full);
-    });
+      out.fixed_array(entry, full);
+    };
+    p_.for_each_array([&](const auto& name, auto& a) { gather(fmt::format("solver.particles.{}", name), a); });
+    // The correction's fallback flags, an output field its module keeps outside the particle
+    // arrays: in the same order, so that one process resumes the file as well.
+    if (cfg_.effects.correction) gather(correction_fallback_entry, rk_.fallback);
     if (!comm_.root()) return;
     persist_scalars(out);
     for (const auto& m : modules_) m->save(out);
@@ -428,6 +430,12 @@ class SphSolver final : public Solver {
       in.fixed_array(fmt::format("solver.particles.{}", name), full);
       keep(full);
     });
+    if (cfg_.effects.correction) {
+      std::vector<char> full(n);
+      in.fixed_array(correction_fallback_entry, full);
+      rk_.fallback.resize(mine.size());
+      for (std::size_t q = 0; q < mine.size(); ++q) rk_.fallback[q] = full[mine[q]];
+    }
     p_.owned = mine.size();
     std::size_t i = 0;
     for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
@@ -437,7 +445,6 @@ class SphSolver final : public Solver {
     }
     persist_scalars(in);
     for (auto& m : modules_) m->load(in);
-    rk_.fallback.assign(p_.owned, 0);
     const int builds = builds_since_reorder_;
     halo_->make(support_ * h_max_ + skin());
     rebuild_neighbours();
@@ -627,6 +634,7 @@ class SphSolver final : public Solver {
   std::unique_ptr<parallel::Halo<Dim>> halo_;  // distributed runs only
   std::size_t rebalances_ = 0;
   bool timing_ = false;
+  static constexpr const char* correction_fallback_entry = "solver.correction_fallback";  // effects/correction.cpp
   static constexpr double support_ =
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);
   mutable std::vector<std::vector<double>> scratch_;

@@ -137,4 +137,17 @@ pgrep -s "$pid" >/dev/null && fail "ranks of the killed run are still running"
 ranks 3 "$anvil" run --resume "$work/resume" >"$work/resume.log" 2>&1 || { cat "$work/resume.log"; fail "the resume on 3 ranks failed"; }
 grep -q "resumed from the checkpoint at step" "$work/resume.log" || fail "the resume does not say where it started"
 compare plate_wave_resumed "$work/resume-ref" "$work/resume" 3
-echo "resume: a 2-rank run's checkpoint resumed on 3 ranks, the one-process frames"
+
+# And a one-process run's checkpoint resumed on 2 ranks.
+"$anvil" run "$src/cases/plate_wave.yaml" --out "$work/resume1" "${options[@]}" >"$work/resume1-killed.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 3000); do
+  [ -f "$work/resume1/checkpoint.bin" ] && [ "$(wc -l <"$work/resume1/history.csv")" -ge 5 ] && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.01
+done
+kill -9 "$pid" 2>/dev/null || fail "the one-process run ended before it could be killed"
+wait "$pid" 2>/dev/null || true
+ranks 2 "$anvil" run --resume "$work/resume1" >"$work/resume1.log" 2>&1 || { cat "$work/resume1.log"; fail "the resume on 2 ranks failed"; }
+compare plate_wave_resumed_from_one "$work/resume-ref" "$work/resume1" 2
+echo "resume: a 2-rank run's checkpoint resumed on 3 ranks, a one-process run's on 2: the uninterrupted files"

@@ -31,10 +31,9 @@ class CorrectionModule final : public Effect<Dim> {
   std::vector<std::pair<std::string, std::size_t>> memory() const override {
     return {{"kernel correction", s_.rk.bytes()}};
   }
-  // The fallback flags are an output, so they carry across a restart of one process; the
-  // coefficients are recomputed every step. A distributed run's checkpoint (of all ranks'
-  // particles, written by rank 0) leaves the flags out: every evaluation recomputes them
-  // before a frame shows them.
+  // The fallback flags are an output, so they carry across a restart; the coefficients are
+  // recomputed every step. In a distributed run the solver gathers the flags with the
+  // particle arrays (solver.cpp, write_distributed) under the same entry.
   void save(output::CheckpointWriter& out) const override { persist(out); }
   void load(output::CheckpointReader& in) override { persist(in); }
 
