@@ -70,7 +70,7 @@ class Session {
   Session& operator=(const Session&) = delete;
 
  private:
-  bool started_ = false;
+  [[maybe_unused]] bool started_ = false;  // MPI_Init ran (builds with MPI only)
 };
 
 // Whether the build has MPI, and whether this process was started as one of several ranks.
