@@ -137,12 +137,12 @@ class Series:
             if name not in nodes:
                 raise RenderError(f"ParaView did not load part '{name}' of the series")
             block = pv.ExtractBlock(Input=self.reader, Selectors=["/Root/" + nodes[name]])
-            if files[0].endswith(".vtu") and self.particles is None:
+            if files[0].endswith((".vtu", ".pvtu")) and self.particles is None:
                 self.particles = block
             else:
                 self.targets.append((name, block))
         if self.particles is None:
-            raise RenderError("the series has no particle frames (.vtu)")
+            raise RenderError("the series has no particle frames (.vtu or .pvtu)")
 
     def keep_targets(self, names):
         known = [n for n, _ in self.targets]

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -118,16 +119,23 @@ class SphSolver final : public Solver {
   // are stored in; in a distributed run all on rank 0 (empty elsewhere).
   std::vector<FieldView> fields() const override {
     if (comm_.distributed()) return gathered_fields();
+    return owned_fields();
+  }
+  // This rank's particles in the order of their ids (one process: the scene's order).
+  std::vector<FieldView> owned_fields() const override {
+    if (id_order_.size() != p_.owned) id_order_.resize(p_.owned);
+    std::iota(id_order_.begin(), id_order_.end(), std::size_t{0});
+    std::sort(id_order_.begin(), id_order_.end(), [this](std::size_t a, std::size_t b) { return p_.id[a] < p_.id[b]; });
     scratch_.resize(p_.outputs.size());
     std::vector<FieldView> views;
     for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
       const auto c = static_cast<std::size_t>(p_.outputs[k].components);
       p_.outputs[k].fill(stored_order_);
       auto& out = scratch_[k];
-      out.resize(stored_order_.size());
-      for (std::size_t i = 0; i < p_.owned; ++i) {
-        const auto to = static_cast<std::size_t>(p_.id[i]) * c;
-        for (std::size_t q = 0; q < c; ++q) out[to + q] = stored_order_[i * c + q];
+      out.resize(p_.owned * c);
+      for (std::size_t to = 0; to < p_.owned; ++to) {
+        const std::size_t from = id_order_[to] * c;
+        for (std::size_t q = 0; q < c; ++q) out[to * c + q] = stored_order_[from + q];
       }
       views.push_back({p_.outputs[k].name, p_.outputs[k].components, out});
     }
@@ -141,7 +149,7 @@ class SphSolver final : public Solver {
   }
 
   std::vector<std::pair<std::string, std::size_t>> memory_use() const override {
-    std::size_t scratch = stored_order_.capacity() * sizeof(double);
+    std::size_t scratch = stored_order_.capacity() * sizeof(double) + id_order_.capacity() * sizeof(std::size_t);
     for (const auto& a : scratch_) scratch += a.capacity() * sizeof(double);
     std::vector<std::pair<std::string, std::size_t>> out{{"particle arrays", p_.array_bytes()},
                                                          {"neighbour pair slots", nl_.slot_bytes()},
@@ -257,6 +265,11 @@ class SphSolver final : public Solver {
     });
     p.add_output("body", 1, [this](std::vector<double>& out) {
       out.assign(p_.body.begin(), p_.body.begin() + static_cast<std::ptrdiff_t>(p_.owned));
+    });
+    // The particle's index in the scene: the same on any number of ranks, so that ParaView
+    // (and a comparison of runs) can follow a particle through the frames.
+    p.add_output("id", 1, [this](std::vector<double>& out) {
+      out.assign(p_.id.begin(), p_.id.begin() + static_cast<std::ptrdiff_t>(p_.owned));
     });
     p.add_output("density", p.rho);
     p.add_output("pressure", p.p);
@@ -639,6 +652,7 @@ class SphSolver final : public Solver {
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);
   mutable std::vector<std::vector<double>> scratch_;
   mutable std::vector<double> stored_order_;  // a field before it is put in scene order
+  mutable std::vector<std::size_t> id_order_;  // the owned particles by id
   // The Verlet skin in units of the largest h: larger means fewer builds but more candidates
   // to test every step (the candidates grow as (1 + skin / (2 h))^Dim).
   static constexpr double skin_over_h_ = 0.2;

@@ -110,10 +110,15 @@ class Solver {
   // Fields for output, each a view valid until the next step() (the solver may fill
   // scratch arrays for fields it stores differently, e.g. 2-D vectors as 3 components): always
   // "position" (3 components, z = 0 in 2-D), "velocity" (3), "displacement" (3),
-  // "body" (1), "density", "pressure", "von_mises", "stress" (9), and those of the
-  // effects that run ("plastic_strain", "temperature", "boundary", "contact_force",
-  // "penetration", ...).
+  // "body" (1), "id" (1: the particle's index in the scene), "density", "pressure",
+  // "von_mises", "stress" (9), and those of the effects that run ("plastic_strain",
+  // "temperature", "boundary", "contact_force", "penetration", ...). Every particle in the
+  // scene's order; in a distributed run gathered on rank 0 (empty elsewhere), so meant for
+  // tests and small runs: the run's output uses owned_fields().
   virtual std::vector<FieldView> fields() const = 0;
+  // The same fields of this rank's particles only, in the order of their ids (one process:
+  // every particle, as fields()).
+  virtual std::vector<FieldView> owned_fields() const = 0;
 
   // Bytes the solver holds between steps, by part, for the memory figures of the benchmarks:
   // "particle arrays" (every per-particle array, core and effects),

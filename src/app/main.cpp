@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -48,11 +49,23 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   int exit_code = anvil::app::exit_ok;
   for (auto add : anvil::app::registrars) add(app, exit_code);
+  // Under mpirun every rank has the same words and does the same work: `anvil run` shares it
+  // out and speaks through rank 0; the other commands (check, estimate, mesh), the help and
+  // the errors are said by rank 0 alone, the other ranks' output going nowhere.
+  const bool speaks = anvil::parallel::world().root();
+  if (!speaks)
+    for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return s->get_name() != "run"; }))
+      sub->preparse_callback([](std::size_t) {
+        // Should /dev/null not open, the stream is closed: as silent.
+        [[maybe_unused]] std::FILE* out = std::freopen("/dev/null", "w", stdout);
+        [[maybe_unused]] std::FILE* err = std::freopen("/dev/null", "w", stderr);
+      });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? anvil::app::exit_ok : anvil::app::exit_bad_input;
+    const int code = speaks ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? anvil::app::exit_ok : anvil::app::exit_bad_input;
   }
-  if (app.get_subcommands().empty()) fmt::print("{}", app.help());
+  if (app.get_subcommands().empty() && speaks) fmt::print("{}", app.help());
   return exit_code;
 }

@@ -17,6 +17,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPUnstructuredGridReader.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
@@ -305,6 +306,72 @@ TEST_F(FrameSeriesTest, AnEarlierRunsFramesBeyondThisRunsAreRemoved) {
   EXPECT_THAT(file_names(dir / "frames"),
               ::testing::UnorderedElementsAre("notes.txt", "particles_final.vtu", "particles_000009.vtk",
                                               "particles_000000.vtu", "target_upper_die_000000.vtp"));
+}
+
+// A distributed run's frame: each rank's piece, one of them empty, and the .pvtu that makes
+// them one data set for ParaView, with every array in the pieces' order.
+TEST_F(FrameSeriesTest, PiecesOfEveryRankAreOneDataSet) {
+  const auto dir = scratch_dir();
+  FrameSeries series(dir, targets_, {}, 3);
+  const std::vector<std::pair<std::size_t, std::size_t>> ranges{{0, 1}, {1, 1}, {1, 4}};  // rank 1 has none
+  const auto piece = [&](std::size_t begin, std::size_t end) {
+    std::vector<FieldView> out;
+    for (const FieldView& f : fields()) {
+      const auto c = static_cast<std::size_t>(f.components);
+      out.push_back({f.name, f.components, f.values.subspan(begin * c, (end - begin) * c)});
+    }
+    return out;
+  };
+  for (const double t : {0.0, 0.5}) {
+    for (int r = 0; r < 3; ++r)
+      FrameSeries::write_piece(dir, series.frame_count(), r, piece(ranges[r].first, ranges[r].second));
+    series.write_frame_of_pieces(t, fields());
+  }
+  EXPECT_THROW(series.write_frame(1.0, fields()), std::logic_error);  // pieces are written as pieces
+  EXPECT_EQ(series.particle_file(1), "frames/particles_000001.pvtu");
+  EXPECT_EQ(FrameSeries::piece_file(1, 2), "frames/particles_000001_r2.vtu");
+  const auto entries = pvd_entries(dir / "series.pvd");
+  ASSERT_EQ(entries.size(), 4u);
+  EXPECT_EQ(entries[2], std::make_tuple(0.5, 0, std::string("frames/particles_000001.pvtu")));
+
+  vtkNew<vtkXMLPUnstructuredGridReader> reader;
+  reader->SetFileName((dir / series.particle_file(1)).c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_EQ(grid->GetNumberOfPoints(), 4);
+  EXPECT_EQ(grid->GetNumberOfCells(), 4);  // a vertex per particle
+  expect_array(grid->GetPoints()->GetData(), 3, particles_.position);
+  expect_array(grid->GetPointData()->GetArray("velocity"), 3, particles_.velocity);
+  expect_array(grid->GetPointData()->GetArray("von_mises"), 1, particles_.von_mises);
+  expect_array(grid->GetPointData()->GetArray("stress"), 9, particles_.stress);
+  EXPECT_STREQ(grid->GetPointData()->GetVectors()->GetName(), "velocity");
+  EXPECT_STREQ(grid->GetPointData()->GetTensors()->GetName(), "stress");
+}
+
+// A run resumed on another number of ranks lists the frames before its checkpoint as they
+// are on disk and removes the pieces of the frames it writes again.
+TEST_F(FrameSeriesTest, AResumedRunKeepsTheEarlierRunsKindOfFrame) {
+  const auto dir = scratch_dir();
+  {
+    FrameSeries earlier(dir, targets_, {}, 2);  // two ranks, three frames
+    for (const double t : {0.0, 0.1, 0.2}) {
+      for (int r = 0; r < 2; ++r) FrameSeries::write_piece(dir, earlier.frame_count(), r, fields());
+      earlier.write_frame_of_pieces(t, fields());
+    }
+  }
+  FrameSeries resumed(dir, targets_, {0.0, 0.1});  // one process, from the checkpoint after frame 1
+  resumed.write_frame(0.2, fields());
+  const auto entries = pvd_entries(dir / "series.pvd");
+  ASSERT_EQ(entries.size(), 6u);
+  EXPECT_EQ(std::get<2>(entries[0]), "frames/particles_000000.pvtu");
+  EXPECT_EQ(std::get<2>(entries[2]), "frames/particles_000001.pvtu");
+  EXPECT_EQ(std::get<2>(entries[4]), "frames/particles_000002.vtu");
+  EXPECT_THAT(file_names(dir / "frames"),
+              ::testing::UnorderedElementsAre(
+                  "particles_000000.pvtu", "particles_000000_r0.vtu", "particles_000000_r1.vtu",
+                  "particles_000001.pvtu", "particles_000001_r0.vtu", "particles_000001_r1.vtu",
+                  "particles_000002.vtu", "target_upper_die_000000.vtp", "target_upper_die_000001.vtp",
+                  "target_upper_die_000002.vtp"));
 }
 
 TEST_F(FrameSeriesTest, TargetNamesThatShareAFileNameAreRefusedUpFront) {

@@ -1,8 +1,10 @@
 # Distributed runs (a build with ANVIL_MPI): the same frames on 1, 2 and 3 ranks, and every
 # rank stopping together with the one-process exit codes.
+# tools/compare_runs needs Debian's python3 (numpy, and VTK's modules from ParaView).
+find_program(ANVIL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME anvil_distributed_runs_are_bit_identical
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/distributed_runs.sh ${ANVIL_MPIEXEC} $<TARGET_FILE:anvil>
-          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/distributed_runs)
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/distributed_runs ${ANVIL_DEBIAN_PYTHON})
 set_tests_properties(anvil_distributed_runs_are_bit_identical PROPERTIES TIMEOUT 600 LABELS mpi)
 
 # The real client on a distributed run: case 3.1 over 3 ranks opened by ParaView's pvpython

@@ -1,36 +1,53 @@
 #!/usr/bin/env bash
-# A scene over 2 and 3 MPI ranks gives the one-process run's files byte for byte: every
-# particle frame (every field of every particle: the frames are written in the scene's
-# particle order, so equal bytes are equal arrays), series.pvd and history.csv (its sums over
-# the particles, energies and reactions, are exact, exact_sum.hpp), and summary.json but for
-# the wall clock and the distribution. The
-# paper's three cases, the moving-punch forming case, the start of the closed-die forging
-# (contact spread over the kernel) and a coarse 3-D Taylor bar (which re-partitions its
-# particles on the way); one run with two threads per rank. Then the
-# failures: a numerical failure ends every rank with exit code 3 and one message, a missing
-# scene exits 2 with one message, and what distributed runs do not offer yet is refused
-# (exit 2).
-# Usage: distributed_runs.sh MPIRUN ANVIL SOURCE_DIR WORK_DIR
+# A scene over 2 and 3 MPI ranks gives the one-process run's results bit for bit: every
+# particle frame (a .pvtu of one piece per rank against the one-process .vtu: every array of
+# every particle, matched by id, with the same bits: tools/compare_runs), the targets' frames
+# and history.csv byte for byte (its sums over the particles, energies and reactions, are
+# exact, exact_sum.hpp), series.pvd but for the particle files' names, and summary.json but
+# for the wall clock and the distribution. The paper's three cases, the moving-punch forming
+# case, the start of the closed-die forging (contact spread over the kernel) and a coarse 3-D
+# Taylor bar (which re-partitions its particles on the way); one run with two threads per
+# rank. Then the failures: a numerical failure ends every rank with exit code 3 and one
+# message, a missing scene exits 2 with one message; and resumes on other numbers of ranks.
+# Usage: distributed_runs.sh MPIRUN ANVIL SOURCE_DIR WORK_DIR PYTHON
 set -euo pipefail
-mpirun=$1 anvil=$2 src=$3 work=$4
+mpirun=$1 anvil=$2 src=$3 work=$4 python=$5
 rm -rf "$work"
 mkdir -p "$work"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 fail() { echo "FAIL: $*"; exit 1; }
 ranks() { local n=$1; shift; "$mpirun" --oversubscribe -np "$n" "$@"; }
 
-compare() {  # compare NAME REFERENCE_DIR DISTRIBUTED_DIR RANKS
-  local name=$1 ref=$2 run=$3 n=$4
-  local frames
-  frames=$(cd "$ref" && find frames -type f | sort)
+compare() {  # compare NAME REFERENCE_DIR DISTRIBUTED_DIR RANKS [resumed]
+  local name=$1 ref=$2 run=$3 n=$4 resumed=${5:-}
+  local targets frames piece
+  frames=$(cd "$ref" && find frames -name 'particles_*.vtu' | sort)
   [ -n "$frames" ] || fail "$name: the reference wrote no frames"
-  [ "$frames" = "$(cd "$run" && find frames -type f | sort)" ] || fail "$name on $n ranks: other frame files"
-  for f in $frames series.pvd scene.resolved.yaml; do
+  # Each frame a .pvtu and one piece per rank (a resumed run's earlier frames are as the run
+  # before the checkpoint wrote them).
+  if [ -z "$resumed" ]; then
+    [ "$(echo "$frames" | sed 's/\.vtu$/.pvtu/')" = "$(cd "$run" && find frames -name 'particles_*.pvtu' | sort)" ] \
+      || fail "$name on $n ranks: other particle frames than the one-process run's"
+    for f in $frames; do
+      for ((r = 0; r < n; ++r)); do
+        [ -f "$run/${f%.vtu}_r$r.vtu" ] || fail "$name on $n ranks: no piece $r of $f"
+      done
+    done
+  fi
+  # No piece that its frame does not list (a resumed run removes the pieces of the frames it
+  # writes again).
+  for piece in $(cd "$run" && find frames -name 'particles_*_r*.vtu'); do
+    grep -q "Source=\"$(basename "$piece")\"" "$run/${piece%_r*}.pvtu" 2>/dev/null \
+      || fail "$name on $n ranks: $piece is not in its frame's .pvtu"
+  done
+  "$python" "$src/tools/compare_runs" "$ref" "$run" >"$run.compare" || { cat "$run.compare"; fail "$name on $n ranks: the frames differ"; }
+  targets=$(cd "$ref" && find frames -name 'target_*' | sort)
+  [ "$targets" = "$(cd "$run" && find frames -name 'target_*' | sort)" ] || fail "$name on $n ranks: other target frames"
+  for f in $targets history.csv scene.resolved.yaml; do
     cmp -s "$ref/$f" "$run/$f" || fail "$name on $n ranks: $f differs from the one-process run's"
   done
-  for f in history.csv; do
-    cmp -s "$ref/$f" "$run/$f" || fail "$name on $n ranks: $f differs from the one-process run's"
-  done
+  cmp -s "$ref/series.pvd" <(sed 's/\.pvtu"/.vtu"/' "$run/series.pvd") \
+    || fail "$name on $n ranks: series.pvd differs from the one-process run's but for the .pvtu"
   python3 - "$ref" "$run" "$n" "$name" <<'PY'
 import json, sys
 ref, run, n, name = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
@@ -102,6 +119,13 @@ code=$?
 set -e
 [ "$code" -eq 3 ] || { cat "$work/unstable.log"; fail "a numerical failure on 3 ranks exited $code, not 3"; }
 [ "$(grep -c 'numerical failure at' "$work/unstable.log")" -eq 1 ] || { cat "$work/unstable.log"; fail "the failure is not told once"; }
+# Each rank checks its own particles; the one reported is the one a single process finds
+# first (the same field, particle and step).
+set +e
+"$anvil" run "$src/tests/cases/unstable_fixed_step.yaml" --threads 1 --out "$work/unstable-1" >"$work/unstable-1.log" 2>&1
+set -e
+[ "$(grep 'numerical failure at' "$work/unstable.log")" = "$(grep 'numerical failure at' "$work/unstable-1.log")" ] \
+  || { cat "$work/unstable.log" "$work/unstable-1.log"; fail "3 ranks tell another failure than one process"; }
 
 # Bad input: exit 2, the message once.
 set +e
@@ -110,6 +134,15 @@ code=$?
 set -e
 [ "$code" -eq 2 ] || { cat "$work/missing.log"; fail "a missing scene on 3 ranks exited $code, not 2"; }
 [ "$(grep -c 'no_such_scene.yaml' "$work/missing.log")" -eq 1 ] || { cat "$work/missing.log"; fail "the missing scene is not named once"; }
+
+# The commands meant for one process (check, estimate, mesh, --version) say their piece once
+# under mpirun: rank 0 alone does them.
+"$anvil" check "$src/cases/plate_wave.yaml" >"$work/check-1.log" 2>&1 || fail "anvil check failed"
+ranks 3 "$anvil" check "$src/cases/plate_wave.yaml" >"$work/check-3.log" 2>&1 || { cat "$work/check-3.log"; fail "anvil check on 3 ranks failed"; }
+# (The memory line differs: the memory available changes from one moment to the next.)
+cmp -s <(grep -v 'memory:' "$work/check-1.log") <(grep -v 'memory:' "$work/check-3.log") \
+  || { cat "$work/check-3.log"; fail "anvil check on 3 ranks does not print as one process does"; }
+[ "$(ranks 3 "$anvil" --version | grep -c '^anvil')" -eq 1 ] || fail "anvil --version on 3 ranks does not print once"
 
 echo "failures: exit 3 and 2 on every rank, one message each"
 
@@ -136,7 +169,7 @@ pgrep -s "$pid" >/dev/null && fail "ranks of the killed run are still running"
 [ -f "$work/resume/summary.json" ] && fail "a killed run has no summary yet"
 ranks 3 "$anvil" run --resume "$work/resume" >"$work/resume.log" 2>&1 || { cat "$work/resume.log"; fail "the resume on 3 ranks failed"; }
 grep -q "resumed from the checkpoint at step" "$work/resume.log" || fail "the resume does not say where it started"
-compare plate_wave_resumed "$work/resume-ref" "$work/resume" 3
+compare plate_wave_resumed "$work/resume-ref" "$work/resume" 3 resumed
 
 # And a one-process run's checkpoint resumed on 2 ranks.
 "$anvil" run "$src/cases/plate_wave.yaml" --out "$work/resume1" "${options[@]}" >"$work/resume1-killed.log" 2>&1 &
@@ -149,5 +182,5 @@ done
 kill -9 "$pid" 2>/dev/null || fail "the one-process run ended before it could be killed"
 wait "$pid" 2>/dev/null || true
 ranks 2 "$anvil" run --resume "$work/resume1" >"$work/resume1.log" 2>&1 || { cat "$work/resume1.log"; fail "the resume on 2 ranks failed"; }
-compare plate_wave_resumed_from_one "$work/resume-ref" "$work/resume1" 2
+compare plate_wave_resumed_from_one "$work/resume-ref" "$work/resume1" 2 resumed
 echo "resume: a 2-rank run's checkpoint resumed on 3 ranks, a one-process run's on 2: the uninterrupted files"

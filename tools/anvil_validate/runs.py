@@ -1,7 +1,7 @@
 """An `anvil run --out DIR` folder: every scene constant a check needs comes from the run's
 DIR/scene.resolved.yaml (all defaults filled in, the spacing factor applied), the
 measurements from its history.csv, summary.json and last frame."""
-import csv, functools, json, os
+import csv, functools, json, os, re
 
 import yaml
 
@@ -119,10 +119,11 @@ class Run:
         """Positions and point fields of the last particle frame, as numpy arrays."""
         import numpy as np
         from vtkmodules.util.numpy_support import vtk_to_numpy
-        from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+        from vtkmodules.vtkIOXML import vtkXMLPUnstructuredGridReader, vtkXMLUnstructuredGridReader
+        # A frame is particles_NNNNNN.vtu, or .pvtu with a piece per rank (particles_NNNNNN_rK.vtu).
         frames = sorted(f for f in os.listdir(os.path.join(self.out, "frames"))
-                        if f.startswith("particles_") and f.endswith(".vtu"))
-        reader = vtkXMLUnstructuredGridReader()
+                        if re.fullmatch(r"particles_\d{6}\.p?vtu", f))
+        reader = vtkXMLPUnstructuredGridReader() if frames[-1].endswith(".pvtu") else vtkXMLUnstructuredGridReader()
         reader.SetFileName(os.path.join(self.out, "frames", frames[-1]))
         reader.Update()
         grid = reader.GetOutput()

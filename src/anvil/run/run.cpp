@@ -1,6 +1,7 @@
 #include "anvil/run/run.hpp"
 
 #include "anvil/effects/effect.hpp"
+#include "anvil/exact_sum.hpp"
 #include "anvil/output/atomic_file.hpp"
 #include "anvil/output/frame_series.hpp"
 #include "anvil/output/history.hpp"
@@ -19,6 +20,7 @@
 #include <cmath>
 #include <chrono>
 #include <limits>
+#include <numeric>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -224,59 +226,113 @@ class ContactPressure {
   std::vector<output::SurfaceData> data_;
 };
 
-// Per body: bounding box and mean velocity, from the solver's output fields; with mass
-// scaling the mass added to its inertia (kg, sum of rho0 V_i (s_i - 1)) and that over the
-// body's mass.
-nlohmann::json body_summary(const SimulationConfig& config, const std::vector<FieldView>& fields) {
+// Per body: bounding box and mean velocity, from the solver's output fields of this rank's
+// particles (Solver::owned_fields) and those of every other rank; with mass scaling the mass
+// added to its inertia (kg, sum of rho0 V_i (s_i - 1)) and that over the body's mass. The
+// sums are exact: the same bits on any number of ranks. Every rank calls it.
+nlohmann::json body_summary(const SimulationConfig& config, const std::vector<FieldView>& fields,
+                            const parallel::Comm& comm) {
   const FieldView& x = field(fields, "position");
   const FieldView& v = field(fields, "velocity");
   const FieldView& body = field(fields, "body");
-  const std::size_t n = body.values.size();
-  struct Acc {
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-    Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
-    Vec3 v = Vec3::Zero();
-    std::size_t count = 0;
-  };
-  std::vector<Acc> acc(config.bodies.size());
+  const FieldView& id = field(fields, "id");
+  const std::size_t bodies = config.bodies.size();
+  std::vector<double> lo(3 * bodies, std::numeric_limits<double>::infinity());
+  std::vector<double> hi(3 * bodies, -std::numeric_limits<double>::infinity());
+  std::vector<ExactSum> velocity(3 * bodies), added(bodies), mass(bodies);
+  std::vector<std::uint64_t> count(bodies, 0);
   const FieldView* scale = nullptr;
   for (const auto& f : fields)
     if (f.name == "mass_scale") scale = &f;
-  std::vector<double> added(config.bodies.size(), 0.0), mass(config.bodies.size(), 0.0);
-  if (scale) {
-    std::size_t i = 0;  // the fields are in the scene's particle order: body by body
-    for (std::size_t b = 0; b < config.bodies.size(); ++b) {
+  std::vector<std::size_t> first(bodies, 0);  // the scene's particles are body by body
+  for (std::size_t b = 1; b < bodies; ++b) first[b] = first[b - 1] + config.bodies[b - 1].volumes.size();
+  for (std::size_t i = 0; i < body.values.size(); ++i) {
+    const auto b = static_cast<std::size_t>(body.values[i]);
+    for (std::size_t d = 0; d < 3; ++d) {
+      lo[3 * b + d] = std::min(lo[3 * b + d], x.values[3 * i + d]);
+      hi[3 * b + d] = std::max(hi[3 * b + d], x.values[3 * i + d]);
+      velocity[3 * b + d].add(v.values[3 * i + d]);
+    }
+    ++count[b];
+    if (scale) {
       const double rho0 = config.materials[static_cast<std::size_t>(config.bodies[b].material)].density;
-      for (const double volume : config.bodies[b].volumes) {
-        mass[b] += rho0 * volume;
-        added[b] += rho0 * volume * (scale->values[i++] - 1.0);
-      }
+      const double volume = config.bodies[b].volumes.at(static_cast<std::size_t>(id.values[i]) - first[b]);
+      mass[b].add(rho0 * volume);
+      added[b].add(rho0 * volume * (scale->values[i] - 1.0));
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    Acc& a = acc.at(static_cast<std::size_t>(body.values[i]));
-    const Vec3 p(x.values[3 * i], x.values[3 * i + 1], x.values[3 * i + 2]);
-    a.lo = a.lo.cwiseMin(p);
-    a.hi = a.hi.cwiseMax(p);
-    a.v += Vec3(v.values[3 * i], v.values[3 * i + 1], v.values[3 * i + 2]);
-    ++a.count;
-  }
+  comm.min(lo);
+  comm.max(hi);
+  for (auto* sums : {&velocity, &added, &mass})
+    for (ExactSum& s : *sums) s.add_over_ranks(comm);
   nlohmann::json out = nlohmann::json::object();
-  for (std::size_t b = 0; b < acc.size(); ++b) {
-    const Acc& a = acc[b];
-    const Vec3 mean = a.count ? Vec3(a.v / static_cast<double>(a.count)) : Vec3::Zero();
-    out[config.bodies[b].name] = {{"particles", a.count},
-                                  {"bbox_min", {a.lo.x(), a.lo.y(), a.lo.z()}},
-                                  {"bbox_max", {a.hi.x(), a.hi.y(), a.hi.z()}},
-                                  {"mean_velocity", {mean.x(), mean.y(), mean.z()}}};
+  for (std::size_t b = 0; b < bodies; ++b) {
+    const std::uint64_t n = comm.sum(count[b]);
+    const auto mean = [&](std::size_t d) { return n ? velocity[3 * b + d].value() / static_cast<double>(n) : 0.0; };
+    nlohmann::json& entry = out[config.bodies[b].name];
+    entry = {{"particles", n},
+             {"bbox_min", {lo[3 * b], lo[3 * b + 1], lo[3 * b + 2]}},
+             {"bbox_max", {hi[3 * b], hi[3 * b + 1], hi[3 * b + 2]}},
+             {"mean_velocity", {mean(0), mean(1), mean(2)}}};
     if (scale) {
-      out[config.bodies[b].name]["added_mass"] = added[b];
-      out[config.bodies[b].name]["added_mass_over_mass"] = mass[b] > 0 ? added[b] / mass[b] : 0.0;
+      entry["added_mass"] = added[b].value();
+      entry["added_mass_over_mass"] = mass[b].value() > 0 ? added[b].value() / mass[b].value() : 0.0;
     }
   }
   return out;
 }
 
+// The particles the targets' contact pressure comes from, those with a contact force, of
+// every rank in the scene's order, on rank 0: their "position", "contact_force" and "body".
+// Gathered so, the pressure has the same bits on any number of ranks.
+class ContactParticles {
+ public:
+  ContactParticles(const std::vector<FieldView>& fields, const parallel::Comm& comm) {
+    const FieldView* force = nullptr;
+    for (const auto& f : fields)
+      if (f.name == "contact_force") force = &f;
+    if (!force) return;  // no contact: no pressure
+    const FieldView& x = field(fields, "position");
+    const FieldView& body = field(fields, "body");
+    const FieldView& id = field(fields, "id");
+    std::vector<double> mine;  // id, position, force, body per particle
+    for (std::size_t i = 0; i < body.values.size(); ++i) {
+      const double* f = &force->values[3 * i];
+      if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) continue;
+      mine.insert(mine.end(), {id.values[i], x.values[3 * i], x.values[3 * i + 1], x.values[3 * i + 2], f[0], f[1],
+                               f[2], body.values[i]});
+    }
+    constexpr std::size_t per = 8;
+    std::vector<double> all;
+    if (comm.distributed()) {
+      parallel::Bytes bytes;
+      parallel::append(bytes, mine.data(), mine.size());
+      for (const parallel::Bytes& theirs : comm.gather(bytes)) {
+        const std::size_t at = all.size();
+        all.resize(at + theirs.size() / sizeof(double));
+        parallel::Reader(theirs).read(all.data() + at, all.size() - at);
+      }
+    } else {
+      all = std::move(mine);
+    }
+    const std::size_t n = all.size() / per;
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[per * a] < all[per * b]; });
+    for (const std::size_t k : order) {
+      const double* row = &all[per * k];
+      position_.insert(position_.end(), row + 1, row + 4);
+      force_.insert(force_.end(), row + 4, row + 7);
+      body_.push_back(row[7]);
+    }
+    views_ = {{"position", 3, position_}, {"contact_force", 3, force_}, {"body", 1, body_}};
+  }
+  const std::vector<FieldView>& fields() const { return views_; }
+
+ private:
+  std::vector<double> position_, force_, body_;
+  std::vector<FieldView> views_;
+};
 
 // Creates the output folder and writes the resolved scene into it. A new run removes the
 // checkpoint an earlier run left there: it is not the state of the files this run writes.
@@ -330,8 +386,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
     loop.first_dt = solver->dt();
   }
   if (config.effects.mass_scaling && options.on_note) {
-    const auto fields = solver->fields();
-    const nlohmann::json bodies = writer ? body_summary(config, fields) : nlohmann::json();
+    const nlohmann::json bodies = body_summary(config, solver->owned_fields(), comm);
     if (writer)
       for (const auto& b : config.bodies)
       options.on_note(fmt::format("mass scaling to dt {:.3g} s: body '{}' +{:.4g} {} ({:.1f} % of its mass); first step {:.3g} s",
@@ -343,7 +398,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   std::optional<output::FrameSeries> series;
   std::optional<output::HistoryWriter> history;
   if (writer) {
-    series.emplace(options.out_dir, config.targets, loop.frame_times);
+    series.emplace(options.out_dir, config.targets, loop.frame_times, comm.distributed() ? comm.size() : 0);
     const auto history_path = options.out_dir / "history.csv";
     if (options.resume)
       history.emplace(output::HistoryWriter::resume(history_path, history_columns(config), loop.history_rows));
@@ -364,10 +419,21 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   std::set<std::string> warned;  // the effects whose warning was printed
   const auto write_output = [&] {
     guard.check(*solver);  // never a bad state into a file
-    const auto fields = solver->fields();
-    ++frames_written;
+    const auto fields = solver->owned_fields();
+    const std::size_t frame = frames_written++;
+    if (comm.distributed()) {
+      // Each rank writes its piece; rank 0 lists them once all are on disk (a rank that
+      // cannot write stops every rank before this point).
+      output::FrameSeries::write_piece(options.out_dir, frame, comm.rank(), fields);
+      comm.any(false);
+    }
+    const ContactParticles pressing(fields, comm);
     if (writer) {
-      series->write_frame(solver->time(), fields, contact_pressure.compute(config, fields, solver->time(), 2 * max_h));
+      const auto pressure = contact_pressure.compute(config, pressing.fields(), solver->time(), 2 * max_h);
+      if (comm.distributed())
+        series->write_frame_of_pieces(solver->time(), fields, pressure);
+      else
+        series->write_frame(solver->time(), fields, pressure);
       history->append(history_row(config, *solver, loop.step_penetration));
     }
     loop.step_penetration = 0;
@@ -493,10 +559,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
       {"bodies", nlohmann::json::object()},
       {"frames", result.frames},
   };
-  if (failure.empty()) {
-    const auto fields = solver->fields();
-    if (writer) summary["bodies"] = body_summary(config, fields);
-  }
+  if (failure.empty()) summary["bodies"] = body_summary(config, solver->owned_fields(), comm);
   if (comm.distributed()) {
     const Solver::Distribution d = solver->distribution();
     summary["distributed"] = {{"ranks", d.ranks},

@@ -6,6 +6,7 @@
 #include "anvil/solver.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -35,7 +36,15 @@ class StabilityGuard {
   void check(const Solver& solver) const;
 
  private:
-  void check_fields(const Solver& solver) const;
+  // The first failure among this rank's particles, in the one-process order (field by
+  // field, each field's test of finiteness before its density band, particles by id): its
+  // place in that order and its message.
+  struct Failure {
+    std::uint64_t order;
+    std::string what;
+  };
+  std::optional<Failure> first_failure(const Solver& solver) const;
+  std::string message(const Solver& solver, const std::string& what) const;
 
   const SimulationConfig& config_;
   double first_dt_;
