@@ -43,6 +43,16 @@ struct Particles {
 
   std::size_t owned = 0;
   std::vector<BodyRange> bodies;
+  // The ranges from `body`, for owned particles stored body by body (after a distributed
+  // run's migration or resume: a body's range may be empty).
+  void set_body_ranges() {
+    std::size_t i = 0;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      bodies[b].begin = i;
+      while (i < owned && body[i] == static_cast<int>(b)) ++i;
+      bodies[b].end = i;
+    }
+  }
 
   // ---- core state ----
   std::vector<Vec> x, v, x0;    // position, velocity, initial position

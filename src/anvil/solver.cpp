@@ -124,8 +124,8 @@ class SphSolver final : public Solver {
   // This rank's particles in the order of their ids (one process: the scene's order).
   std::vector<FieldView> owned_fields() const override {
     if (id_order_.size() != p_.owned) id_order_.resize(p_.owned);
-    std::iota(id_order_.begin(), id_order_.end(), std::size_t{0});
-    std::sort(id_order_.begin(), id_order_.end(), [this](std::size_t a, std::size_t b) { return p_.id[a] < p_.id[b]; });
+    std::iota(id_order_.begin(), id_order_.end(), std::uint32_t{0});
+    std::sort(id_order_.begin(), id_order_.end(), [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
     scratch_.resize(p_.outputs.size());
     std::vector<FieldView> views;
     for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
@@ -134,7 +134,7 @@ class SphSolver final : public Solver {
       auto& out = scratch_[k];
       out.resize(p_.owned * c);
       for (std::size_t to = 0; to < p_.owned; ++to) {
-        const std::size_t from = id_order_[to] * c;
+        const std::size_t from = std::size_t{id_order_[to]} * c;
         for (std::size_t q = 0; q < c; ++q) out[to * c + q] = stored_order_[from + q];
       }
       views.push_back({p_.outputs[k].name, p_.outputs[k].components, out});
@@ -149,7 +149,7 @@ class SphSolver final : public Solver {
   }
 
   std::vector<std::pair<std::string, std::size_t>> memory_use() const override {
-    std::size_t scratch = stored_order_.capacity() * sizeof(double) + id_order_.capacity() * sizeof(std::size_t);
+    std::size_t scratch = stored_order_.capacity() * sizeof(double) + id_order_.capacity() * sizeof(std::uint32_t);
     for (const auto& a : scratch_) scratch += a.capacity() * sizeof(double);
     std::vector<std::pair<std::string, std::size_t>> out{{"particle arrays", p_.array_bytes()},
                                                          {"neighbour pair slots", nl_.slot_bytes()},
@@ -450,12 +450,7 @@ class SphSolver final : public Solver {
       for (std::size_t q = 0; q < mine.size(); ++q) rk_.fallback[q] = full[mine[q]];
     }
     p_.owned = mine.size();
-    std::size_t i = 0;
-    for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
-      p_.bodies[b].begin = i;
-      while (i < p_.owned && p_.body[i] == static_cast<int>(b)) ++i;
-      p_.bodies[b].end = i;
-    }
+    p_.set_body_ranges();
     persist_scalars(in);
     for (auto& m : modules_) m->load(in);
     const int builds = builds_since_reorder_;
@@ -652,7 +647,7 @@ class SphSolver final : public Solver {
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);
   mutable std::vector<std::vector<double>> scratch_;
   mutable std::vector<double> stored_order_;  // a field before it is put in scene order
-  mutable std::vector<std::size_t> id_order_;  // the owned particles by id
+  mutable std::vector<std::uint32_t> id_order_;  // the owned particles by id
   // The Verlet skin in units of the largest h: larger means fewer builds but more candidates
   // to test every step (the candidates grow as (1 + skin / (2 h))^Dim).
   static constexpr double skin_over_h_ = 0.2;

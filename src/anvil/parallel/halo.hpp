@@ -234,12 +234,7 @@ class Halo {
       auto old = a;
       for (std::size_t i = 0; i < n; ++i) a[i] = old[from[i]];
     });
-    std::size_t i = 0;
-    for (std::size_t b = 0; b < p_.bodies.size(); ++b) {
-      p_.bodies[b].begin = i;
-      while (i < n && p_.body[i] == static_cast<int>(b)) ++i;
-      p_.bodies[b].end = i;
-    }
+    p_.set_body_ranges();
   }
 
   void count_message(const std::vector<Bytes>& out) {
