@@ -61,3 +61,13 @@ set_tests_properties(anvil_run_resume_after_kill PROPERTIES TIMEOUT 300)
 anvil_add_test(placed_on_target_test
   SOURCES placed_on_target_test.cpp
   LIBS anvil::solver anvil::geometry)
+
+# tools/compare_runs (numpy and VTK's Python modules: Debian's python3) tells runs with the
+# same bits from runs that differ by round-off or by a frame.
+find_program(ANVIL_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(ANVIL_DEBIAN_PYTHON)
+  add_test(NAME compare_runs_tells_same_from_different
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.sh $<TARGET_FILE:anvil> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/compare_runs ${ANVIL_DEBIAN_PYTHON})
+  set_tests_properties(compare_runs_tells_same_from_different PROPERTIES TIMEOUT 120)
+endif()
