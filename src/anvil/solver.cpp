@@ -124,8 +124,12 @@ class SphSolver final : public Solver {
   // This rank's particles in the order of their ids (one process: the scene's order).
   std::vector<FieldView> owned_fields() const override {
     if (id_order_.size() != p_.owned) id_order_.resize(p_.owned);
-    std::iota(id_order_.begin(), id_order_.end(), std::uint32_t{0});
-    std::sort(id_order_.begin(), id_order_.end(), [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+    if (!comm_.distributed()) {  // the ids are 0 .. n-1: each particle's place is its id
+      for (std::size_t i = 0; i < p_.owned; ++i) id_order_[static_cast<std::size_t>(p_.id[i])] = static_cast<std::uint32_t>(i);
+    } else {
+      std::iota(id_order_.begin(), id_order_.end(), std::uint32_t{0});
+      std::sort(id_order_.begin(), id_order_.end(), [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+    }
     scratch_.resize(p_.outputs.size());
     std::vector<FieldView> views;
     for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
