@@ -46,8 +46,8 @@ void weld_segments(std::vector<Vec3>& vertices, Segments& segments, std::vector<
   if (normals) *normals = std::move(kept_normals);
 }
 
-LoadedTarget finish_polylines(std::vector<Vec3> vertices, Segments segments,
-                              std::vector<Vec3> normals, ImportReport report) {
+MeshSurface finish_polylines(std::vector<Vec3> vertices, Segments segments,
+                             std::vector<Vec3> normals, ImportReport report) {
   if (segments.empty())
     throw GeometryError(fmt::format("{}: no segment of non-zero length; nothing to touch", report.source));
   std::vector<int> degree(vertices.size(), 0);
@@ -86,10 +86,11 @@ LoadedTarget finish_polylines(std::vector<Vec3> vertices, Segments segments,
   if (!report.closed && ends > 0)
     report.warnings.push_back(fmt::format(
         "{} open polyline ends: the outward side is given by segment direction (right of travel)", ends));
-  LoadedTarget out;
-  out.target = std::make_unique<PolylineTarget>(std::move(vertices), std::move(segments),
-                                                        std::move(normals), report.closed);
+  MeshSurface out;
   out.report = std::move(report);
+  out.vertices = std::move(vertices);
+  out.segments = std::move(segments);
+  out.segment_normals = std::move(normals);
   return out;
 }
 
@@ -101,8 +102,8 @@ Vec3 right_normal(const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
-LoadedTarget polylines_from_segments(std::vector<Vec3> vertices, Segments segments,
-                                     const MeshOptions& options, ImportReport report) {
+MeshSurface polylines_from_segments(std::vector<Vec3> vertices, Segments segments,
+                                    const MeshOptions& options, ImportReport report) {
   for (const Vec3& v : vertices)
     if (std::abs(v.z()) > 1e-9 * std::max(1.0, v.norm()))
       throw GeometryError(fmt::format(
@@ -120,8 +121,8 @@ LoadedTarget polylines_from_segments(std::vector<Vec3> vertices, Segments segmen
   return finish_polylines(std::move(vertices), std::move(segments), std::move(normals), std::move(report));
 }
 
-LoadedTarget from_triangles(std::vector<Vec3> vertices, Triangles faces, const MeshOptions& options,
-                            ImportReport report) {
+MeshSurface from_triangles(std::vector<Vec3> vertices, Triangles faces, const MeshOptions& options,
+                           ImportReport report) {
   CleanSurface surface =
       clean_triangles(std::move(vertices), std::move(faces), options, report);
   report.triangles = surface.faces.size();
@@ -129,9 +130,10 @@ LoadedTarget from_triangles(std::vector<Vec3> vertices, Triangles faces, const M
   report.closed = surface.closed;
   for (const Vec3& v : surface.vertices) report.bounds.extend(v);
   if (options.dimension == 3) {
-    LoadedTarget out;
-    out.target = std::make_unique<TriangleMeshTarget>(surface.vertices, surface.faces, surface.closed);
+    MeshSurface out;
     out.report = std::move(report);
+    out.vertices = std::move(surface.vertices);
+    out.triangles = std::move(surface.faces);
     return out;
   }
 

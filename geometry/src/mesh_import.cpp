@@ -95,7 +95,7 @@ std::vector<Vec3> placed(const std::vector<Vec3>& vertices, const Placement& pla
   return out;
 }
 
-LoadedTarget load_cad_target(const std::filesystem::path& path, const std::string& source,
+MeshSurface read_cad_surface(const std::filesystem::path& path, const std::string& source,
                              const MeshOptions& options) {
   detail::CadTriangles cad = detail::read_cad_file(path, source, options);
   check_finite(cad.vertices, source);
@@ -193,12 +193,16 @@ SceneGeometry collect_geometry(const aiScene& scene) {
 }  // namespace
 
 LoadedTarget load_mesh_target(const std::filesystem::path& path, const MeshOptions& options) {
+  return make_target(read_mesh_surface(path, options));
+}
+
+MeshSurface read_mesh_surface(const std::filesystem::path& path, const MeshOptions& options) {
   const std::string source = path.string();
   check_options(options, source);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw GeometryError(fmt::format("{}: no such file (or not a regular file); check the path", source));
-  if (is_cad_file(path)) return load_cad_target(path, source, options);
+  if (is_cad_file(path)) return read_cad_surface(path, source, options);
   Assimp::Importer importer;
   const std::string ext = path.extension().string();
   if (ext.empty() || !importer.IsExtensionSupported(ext)) {
@@ -239,9 +243,8 @@ LoadedTarget load_mesh_target(const std::filesystem::path& path, const MeshOptio
   return detail::polylines_from_segments(std::move(vertices), std::move(read.segments), options, std::move(report));
 }
 
-LoadedTarget make_mesh_target(const std::vector<Vec3>& vertices,
-                              const std::vector<std::array<std::int64_t, 3>>& triangles,
-                              const MeshOptions& options, const std::string& name) {
+MeshSurface detail::surface_in_memory(const std::vector<Vec3>& vertices, const Triangles& triangles,
+                                      const MeshOptions& options, const std::string& name) {
   check_options(options, name);
   ImportReport report;
   report.source = name;
@@ -251,6 +254,12 @@ LoadedTarget make_mesh_target(const std::vector<Vec3>& vertices,
   if (triangles.empty()) throw GeometryError(fmt::format("{}: no triangles", name));
   check_finite(vertices, name);
   return detail::from_triangles(placed(vertices, options.placement), triangles, options, std::move(report));
+}
+
+LoadedTarget make_mesh_target(const std::vector<Vec3>& vertices,
+                              const std::vector<std::array<std::int64_t, 3>>& triangles,
+                              const MeshOptions& options, const std::string& name) {
+  return make_target(detail::surface_in_memory(vertices, triangles, options, name));
 }
 
 LoadedTarget make_polyline_target(const std::vector<std::vector<Vec3>>& polylines,
@@ -272,8 +281,8 @@ LoadedTarget make_polyline_target(const std::vector<std::vector<Vec3>>& polyline
   report.input_vertices = vertices.size();
   report.input_segments = segments.size();
   check_finite(vertices, name);
-  return detail::polylines_from_segments(placed(vertices, options.placement), std::move(segments), options,
-                                 std::move(report));
+  return make_target(detail::polylines_from_segments(placed(vertices, options.placement), std::move(segments),
+                                                     options, std::move(report)));
 }
 
 }  // namespace anvil::geometry

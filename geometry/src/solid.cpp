@@ -1,6 +1,8 @@
 // Point membership for closed volumes (solid.hpp): CGAL ray casting on the cleaned mesh.
 #include "anvil/geometry/solid.hpp"
 
+#include "mesh_assembly.hpp"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
@@ -50,31 +52,36 @@ void check_volume(const ImportReport& r) {
 }  // namespace
 
 struct SolidBuilder {
-  static Solid build(LoadedTarget loaded);
+  static Solid build(MeshSurface surface);
 };
 
-Solid SolidBuilder::build(LoadedTarget loaded) {
-  check_volume(loaded.report);
+Solid SolidBuilder::build(MeshSurface surface) {
+  check_volume(surface.report);
   auto impl = std::make_unique<Solid::Impl>();
-  const SurfaceCells cells = loaded.target->body_cells();
   std::vector<Mesh::Vertex_index> v;
-  v.reserve(cells.vertices.size());
-  for (const Vec3& p : cells.vertices) v.push_back(impl->mesh.add_vertex({p.x(), p.y(), p.z()}));
-  for (const auto& c : cells.cells) impl->mesh.add_face(v[c[0]], v[c[1]], v[c[2]]);
+  v.reserve(surface.vertices.size());
+  for (const Vec3& p : surface.vertices) v.push_back(impl->mesh.add_vertex({p.x(), p.y(), p.z()}));
+  for (const auto& f : surface.triangles) impl->mesh.add_face(v[f[0]], v[f[1]], v[f[2]]);
   impl->side = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, Epick>>(impl->mesh);
   // The ray-casting tree is built on first use; build it now so that concurrent calls read only.
-  (*impl->side)(Epick::Point_3(loaded.report.bounds.min.x(), loaded.report.bounds.min.y(),
-                               loaded.report.bounds.min.z()));
-  return Solid(std::move(impl), std::move(loaded.report));
+  const Vec3& corner = surface.report.bounds.min;
+  (*impl->side)(Epick::Point_3(corner.x(), corner.y(), corner.z()));
+  return Solid(std::move(impl), std::move(surface.report));
 }
 
+MeshSurface read_solid_surface(const std::filesystem::path& path, const MeshOptions& options) {
+  return read_mesh_surface(path, solid_options(options, path.string()));
+}
+
+Solid make_solid(MeshSurface surface) { return SolidBuilder::build(std::move(surface)); }
+
 Solid load_solid(const std::filesystem::path& path, const MeshOptions& options) {
-  return SolidBuilder::build(load_mesh_target(path, solid_options(options, path.string())));
+  return make_solid(read_solid_surface(path, options));
 }
 
 Solid make_solid(const std::vector<Vec3>& vertices, const std::vector<std::array<std::int64_t, 3>>& triangles,
                  const MeshOptions& options, const std::string& name) {
-  return SolidBuilder::build(make_mesh_target(vertices, triangles, solid_options(options, name), name));
+  return SolidBuilder::build(detail::surface_in_memory(vertices, triangles, solid_options(options, name), name));
 }
 
 }  // namespace anvil::geometry

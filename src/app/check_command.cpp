@@ -23,6 +23,7 @@ void add_check_command(CLI::App& app, int& exit_code) {
   add_memory_limit_option(*cmd, args->memory_limit);
   cmd->callback([args, &exit_code] {
     try {
+      const scene::MeshReuse reuse;  // the estimate's samples and the scene read each mesh once
       const scene::Overrides overrides{std::nullopt, args->spacing_factor};
       const run::MemoryBudget budget = memory_budget(args->memory_limit);
       // Before the particles are placed: a scene too large for the machine is refused

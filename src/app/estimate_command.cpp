@@ -46,6 +46,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
     const run::MemoryBudget budget = memory_budget(args->memory_limit);
     run::Estimate e;
     try {
+      const scene::MeshReuse reuse;  // the samples read each mesh once
       e = run::estimate_scene(args->scene, scene::Overrides{std::nullopt, args->spacing_factor},
                               run::EstimateOptions{args->calibration, args->out});
     } catch (const scene::InputError& err) {

@@ -142,6 +142,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
     run::RunOptions options;
     scene::Scene s;
     try {
+      // The estimate's samples and the scene read each mesh once; the run keeps its targets only.
+      const scene::MeshReuse reuse;
       // Before the particles are placed: a run too large for the machine's memory, or for the
       // disk its frames go to, is refused rather than let fail on the way.
       const run::MemoryBudget budget = memory_budget(args->memory_limit);

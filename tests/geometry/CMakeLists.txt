@@ -19,6 +19,9 @@ anvil_add_test(geometry_motion_solid_test
 anvil_add_benchmark(bench_geometry_queries
   SOURCES bench_queries.cpp
   LIBS anvil::geometry CGAL::CGAL)
+anvil_add_test(geometry_mesh_surface_test
+  SOURCES mesh_surface_test.cpp
+  LIBS anvil::geometry)
 anvil_add_test(geometry_meshes_test
   SOURCES meshes_test.cpp
   LIBS anvil::geometry)

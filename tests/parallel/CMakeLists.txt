@@ -7,6 +7,26 @@ add_test(NAME anvil_distributed_runs_are_bit_identical
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/distributed_runs ${ANVIL_DEBIAN_PYTHON})
 set_tests_properties(anvil_distributed_runs_are_bit_identical PROPERTIES TIMEOUT 600 LABELS mpi)
 
+# A mesh read by rank 0 alone: the same body and target on every rank, one error for a
+# broken file (a GoogleTest program that runs whole under mpirun, not test by test).
+add_executable(parallel_read_once_test read_once_test.cpp)
+target_link_libraries(parallel_read_once_test PRIVATE anvil::solver fmt::fmt GTest::gtest)
+target_compile_definitions(parallel_read_once_test PRIVATE ANVIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+anvil_target_warnings(parallel_read_once_test)
+add_test(NAME mesh_read_once_on_3_ranks
+  COMMAND ${CMAKE_COMMAND} -E env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+          ${ANVIL_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:parallel_read_once_test>)
+set_tests_properties(mesh_read_once_on_3_ranks PROPERTIES TIMEOUT 120 LABELS mpi)
+
+# The same read seen from outside: a traced 3-rank run in which one process opens each mesh.
+find_program(ANVIL_STRACE strace)
+if(ANVIL_STRACE)
+  add_test(NAME mesh_files_opened_by_one_rank
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mesh_read_once.sh ${ANVIL_MPIEXEC} $<TARGET_FILE:anvil>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mesh_read_once ${ANVIL_STRACE})
+  set_tests_properties(mesh_files_opened_by_one_rank PROPERTIES TIMEOUT 120 LABELS mpi)
+endif()
+
 # The real client on a distributed run: case 3.1 over 3 ranks opened by ParaView's pvpython
 # (tools/render --check), which checks the particle count, the fields and the target, and
 # renders the last frame.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -149,6 +150,42 @@ std::string Comm::broadcast(const std::string& from_root) const {
 #else
   return from_root;
 #endif
+}
+
+Bytes Comm::broadcast(const Bytes& from_root) const {
+  if (!distributed()) return from_root;
+#if ANVIL_WITH_MPI
+  unsigned long long n = from_root.size();
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, mpi(*this));
+  Bytes b = root() ? from_root : Bytes(n);
+  // In pieces of at most 1 GiB: a count is an int.
+  constexpr std::size_t piece = std::size_t{1} << 30;
+  for (std::size_t at = 0; at < b.size(); at += piece)
+    MPI_Bcast(b.data() + at, static_cast<int>(std::min(piece, b.size() - at)), MPI_BYTE, 0, mpi(*this));
+  return b;
+#else
+  return from_root;
+#endif
+}
+
+Bytes read_on_root(const Comm& comm, const std::function<Bytes()>& read) {
+  if (!comm.distributed()) return read();
+  Bytes bytes;
+  std::exception_ptr failure;
+  std::string message;
+  if (comm.root()) {
+    try {
+      bytes = read();
+    } catch (const std::exception& e) {
+      failure = std::current_exception();
+      message = e.what();
+    }
+  }
+  // The outcome first: a rank that waited for bytes rank 0 never sends would hang.
+  const std::string outcome = comm.broadcast(comm.root() ? (failure ? "failed:" + message : "read") : "");
+  if (comm.root() && failure) std::rethrow_exception(failure);
+  if (outcome != "read") throw std::runtime_error(outcome.substr(outcome.find(':') + 1));
+  return comm.broadcast(bytes);
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -42,8 +43,9 @@ class Comm {
   std::vector<Bytes> gather(const Bytes& mine) const;
   // Every rank's bytes on every rank, in rank order.
   std::vector<Bytes> all_gather(const Bytes& mine) const;
-  // Rank 0's string on every rank.
+  // Rank 0's string (bytes) on every rank.
   std::string broadcast(const std::string& from_root) const;
+  Bytes broadcast(const Bytes& from_root) const;
   // Stops every process of the run with this exit code (MPI_Abort); returns only without MPI.
   [[noreturn]] void abort(int code) const;
 
@@ -58,6 +60,11 @@ class Comm {
 
 // The run's processes: one process unless a Session started MPI.
 const Comm& world();
+
+// What one rank reads and every rank uses (a mesh file): rank 0 calls `read`, and its bytes
+// reach every rank. When `read` throws, rank 0 rethrows its exception and every other rank
+// throws a std::runtime_error with the same message, so that all report one failure.
+Bytes read_on_root(const Comm& comm, const std::function<Bytes()>& read);
 
 // Starts MPI for the lifetime of the object when the process was started by mpirun or srun
 // (their environment says so), in a build with MPI; otherwise does nothing, so that a plain

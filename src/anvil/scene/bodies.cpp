@@ -153,7 +153,7 @@ BodyParticles build_body(int dim, const BodySpec& b, double max_particles, std::
           },
           [&](const bodies::Sphere& s) { return fill_sphere(s.center, s.radius, b.spacing); },
           [&](const bodies::Mesh& s) {
-            const geometry::Solid solid = geometry::load_solid(s.mesh.file, s.mesh.options);
+            const geometry::Solid solid = read_solid(s.mesh);
             const double estimate = bounding_box_particles(solid.bounds(), b.spacing);
             if (estimate > max_particles) throw std::invalid_argument(too_many_particles(estimate, max_particles));
             what = "mesh " + s.mesh.file.string();
@@ -200,7 +200,7 @@ ScenePlan::Body plan_body(int dim, const BodySpec& b) {
                  },
                  [&](const bodies::Mesh& s) {
                    body.mesh = true;
-                   const geometry::Aabb box = geometry::load_solid(s.mesh.file, s.mesh.options).bounds();
+                   const geometry::Aabb box = read_solid(s.mesh).bounds();
                    body.particles = bounding_box_particles(box, b.spacing);
                    body.thinnest = (box.max - box.min).minCoeff();
                  },

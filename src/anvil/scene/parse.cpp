@@ -1,10 +1,16 @@
 #include "anvil/scene/parse.hpp"
 
+#include "anvil/parallel/comm.hpp"
+
 #include <Eigen/Geometry>
 
 #include <fmt/format.h>
 
+#include <functional>
+#include <map>
+#include <optional>
 #include <numbers>
+#include <stdexcept>
 
 namespace anvil::scene::detail {
 
@@ -25,6 +31,48 @@ std::filesystem::path SceneContext::existing_file(MapReader& r, const std::strin
                fmt::format("no file '{}' (give {}; paths are relative to the scene file's folder)",
                            path.string(), what));
   return path;
+}
+
+namespace {
+
+// The surfaces read while a MeshReuse lives, by file, options and use (target or solid).
+// The key holds nothing a rank could see differently (no file time), so that every rank
+// finds or misses alike and joins the same reads.
+std::optional<std::map<std::string, geometry::MeshSurface>> reused;
+
+std::string reuse_key(const MeshSpec& mesh, bool solid) {
+  const geometry::MeshOptions& o = mesh.options;
+  const geometry::Placement& p = o.placement;
+  std::string key = fmt::format("{}\n{} {} {:a} {:a} {}", mesh.file.string(), solid, static_cast<int>(p.units),
+                                p.scale, o.tessellation.deflection, o.tessellation.angle_degrees);
+  for (int k = 0; k < 9; ++k) key += fmt::format(" {:a}", p.rotation(k));
+  for (int k = 0; k < 3; ++k) key += fmt::format(" {:a}", p.translation(k));
+  return key + fmt::format(" {} {} {}", o.flip_normals, o.dimension, o.check_self_intersections);
+}
+
+geometry::MeshSurface read_once(const MeshSpec& mesh, bool solid,
+                                const std::function<geometry::MeshSurface()>& read) {
+  const std::string key = reused ? reuse_key(mesh, solid) : std::string();
+  if (reused)
+    if (const auto found = reused->find(key); found != reused->end()) return found->second;
+  const parallel::Comm& comm = parallel::world();
+  geometry::MeshSurface surface =
+      comm.distributed()
+          ? geometry::surface_from_bytes(parallel::read_on_root(comm, [&] { return geometry::to_bytes(read()); }))
+          : read();
+  if (reused) reused->emplace(key, surface);
+  return surface;
+}
+
+}  // namespace
+
+geometry::MeshSurface read_surface(const MeshSpec& mesh) {
+  return read_once(mesh, false, [&] { return geometry::read_mesh_surface(mesh.file, mesh.options); });
+}
+
+geometry::Solid read_solid(const MeshSpec& mesh) {
+  return geometry::make_solid(
+      read_once(mesh, true, [&] { return geometry::read_solid_surface(mesh.file, mesh.options); }));
 }
 
 void parse_round(const SceneContext& c, MapReader& shape, Round& round) {
@@ -74,3 +122,16 @@ MeshSpec parse_mesh(const SceneContext& c, MapReader& shape, double spacing) {
 }
 
 }  // namespace anvil::scene::detail
+
+namespace anvil::scene {
+
+MeshReuse::MeshReuse() {
+  if (detail::reused) throw std::logic_error("MeshReuse: one at a time");
+  detail::reused.emplace();
+}
+
+MeshReuse::~MeshReuse() {
+  detail::reused.reset();
+}
+
+}  // namespace anvil::scene

@@ -12,6 +12,7 @@
 #include "anvil/geometry/analytic.hpp"
 #include "anvil/geometry/distance_grid.hpp"
 #include "anvil/geometry/mesh_import.hpp"
+#include "anvil/geometry/solid.hpp"
 #include "anvil/scene/scene.hpp"
 #include "anvil/scene/strict_yaml.hpp"
 
@@ -89,6 +90,12 @@ void parse_round(const SceneContext& c, MapReader& shape, Round& round);
 // `spacing`: the particle spacing the surface is resolved for (a STEP or IGES part's
 // default tessellation deflection is a twentieth of it).
 MeshSpec parse_mesh(const SceneContext& c, MapReader& shape, double spacing);
+
+// The file read, placed, cleaned and checked once: by rank 0 of a distributed run, whose
+// other ranks receive the surface (and an error's message) from it. A solid's surface is
+// checked as a volume to fill needs.
+geometry::MeshSurface read_surface(const MeshSpec& mesh);
+geometry::Solid read_solid(const MeshSpec& mesh);
 
 // ---- materials.cpp ----------------------------------------------------------------------
 

@@ -77,6 +77,19 @@ struct ScenePlan {
   double particles() const;
 };
 
+// While one lives, a mesh file that scenes name is read, cleaned and checked once: the
+// plan, the estimate's samples and the scene itself reuse the surface read first for the
+// same file with the same placement and options. A command makes one around its loads
+// (every rank of a distributed run alike) and lets it go before the run, which keeps only
+// the targets. One at a time, used from one thread.
+class MeshReuse {
+ public:
+  MeshReuse();
+  ~MeshReuse();
+  MeshReuse(const MeshReuse&) = delete;
+  MeshReuse& operator=(const MeshReuse&) = delete;
+};
+
 // Throws InputError as load_scene does for every problem of the keys.
 ScenePlan plan_scene(const std::filesystem::path& file, const Overrides& overrides = {});
 

@@ -18,7 +18,7 @@ std::shared_ptr<geometry::RigidTarget> build_surface(int dim, const targets::Sha
   return std::visit(overloaded{
                         [&](const targets::Plane& s) { return g::make_plane(dim, s.point, s.normal); },
                         [&](const targets::Mesh& s) {
-                          g::LoadedTarget loaded = g::load_mesh_target(s.mesh.file, s.mesh.options);
+                          g::LoadedTarget loaded = g::make_target(read_surface(s.mesh));
                           what = loaded.report.summary();
                           return std::move(loaded.target);
                         },

@@ -15,9 +15,11 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -132,12 +134,31 @@ struct LoadedTarget {
   ImportReport report;
 };
 
+// A surface read, placed, cleaned and checked (in 2-D: sliced or welded into polylines),
+// before its query structure is built. One process of a distributed run reads the file; the
+// others receive these bytes (to_bytes, surface_from_bytes) and build the same target, bit
+// for bit.
+struct MeshSurface {
+  ImportReport report;  // report.dimension says which of the cells below are filled
+  std::vector<Vec3> vertices;
+  std::vector<std::array<std::int64_t, 3>> triangles;  // 3-D
+  std::vector<std::array<std::int64_t, 2>> segments;   // 2-D
+  std::vector<Vec3> segment_normals;                    // 2-D: the outward unit normal of each segment
+};
+
+std::vector<std::byte> to_bytes(const MeshSurface& surface);
+// Throws GeometryError when the bytes are not a whole surface (cut short, or trailing).
+MeshSurface surface_from_bytes(std::span<const std::byte> bytes);
+
 // True for the files read as CAD B-reps through OpenCASCADE: .step, .stp, .iges, .igs (any case).
 bool is_cad_file(const std::filesystem::path& path);
 
 // Reads, places, cleans and checks a mesh file (or a STEP/IGES file: .step, .stp, .iges,
-// .igs) and builds its query structure.
+// .igs) and builds its query structure: make_target(read_mesh_surface(path, options)).
 LoadedTarget load_mesh_target(const std::filesystem::path& path, const MeshOptions& options = {});
+MeshSurface read_mesh_surface(const std::filesystem::path& path, const MeshOptions& options = {});
+// The target on a surface: its AABB tree and the normals of its faces, edges and vertices.
+LoadedTarget make_target(MeshSurface surface);
 
 // The same from triangles in memory (coordinates in the units of options.placement).
 // Meshes made by code (benchmarks, tests, generated tools) take this door.

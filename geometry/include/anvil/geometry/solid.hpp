@@ -34,6 +34,10 @@ class Solid {
 // Throws GeometryError when the mesh cannot bound a volume (open, non-manifold or
 // self-intersecting), naming the file and what was found. options.dimension must be 3.
 Solid load_solid(const std::filesystem::path& path, const MeshOptions& options = {});
+// load_solid in two steps, the read surface sent between processes in between
+// (MeshSurface): read_mesh_surface with the options a solid needs, and the membership test.
+MeshSurface read_solid_surface(const std::filesystem::path& path, const MeshOptions& options = {});
+Solid make_solid(MeshSurface surface);
 Solid make_solid(const std::vector<Vec3>& vertices,
                  const std::vector<std::array<std::int64_t, 3>>& triangles,
                  const MeshOptions& options = {}, const std::string& name = "<triangles in memory>");
