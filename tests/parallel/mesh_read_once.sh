@@ -3,7 +3,7 @@
 # traced by strace, on a scene whose body is filled from one mesh and whose target is
 # another. Every open of either file must come from the same process, one of the 3 anvil
 # ranks, and there must be as many as one `anvil mesh FILE` makes (the readers open a file
-# more than once: a check of its syntax, then assimp).
+# more than once: a check of its syntax, then assimp). Then the same count for one process.
 # Usage: mesh_read_once.sh MPIRUN ANVIL SOURCE_DIR WORK_DIR STRACE
 set -euo pipefail
 mpirun=$1 anvil=$2 src=$3 work=$4 strace=$5
@@ -55,4 +55,13 @@ for mesh in sphere.obj flat_anvil.stl; do
   [ "$opens" -eq "$once" ] || fail "$mesh was opened $opens times in the run; one read opens it $once times"
   echo "$mesh: opened $opens times, as one read does, all by process $readers"
 done
-echo "PASS: each mesh read once, by one of the 3 ranks"
+# One process reads each once too (the estimate's samples and the scene share the read).
+"$strace" -f -qq -e trace=openat -o "$work/one_process" "$anvil" run "$work/scene.yaml" --out "$work/run1" \
+  --threads 1 > /dev/null 2>&1 || fail "the one-process run failed"
+for mesh in sphere.obj flat_anvil.stl; do
+  opens=$(grep -F "/meshes/$mesh\"" "$work/one_process" | grep -vc ENOENT)
+  "$strace" -f -qq -e trace=openat -o "$work/one_read" "$anvil" mesh "$src/meshes/$mesh" > /dev/null
+  once=$(grep -F "/meshes/$mesh\"" "$work/one_read" | grep -vc ENOENT)
+  [ "$opens" -eq "$once" ] || fail "one process opened $mesh $opens times; one read opens it $once times"
+done
+echo "PASS: each mesh read once, by one of the 3 ranks, and once by one process"

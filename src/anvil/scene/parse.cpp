@@ -8,8 +8,8 @@
 
 #include <functional>
 #include <map>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace anvil::scene::detail {
@@ -40,6 +40,7 @@ namespace {
 // finds or misses alike and joins the same reads.
 std::optional<std::map<std::string, geometry::MeshSurface>> reused;
 
+// Every field of MeshOptions, the numbers exactly (hexadecimal).
 std::string reuse_key(const MeshSpec& mesh, bool solid) {
   const geometry::MeshOptions& o = mesh.options;
   const geometry::Placement& p = o.placement;
@@ -130,8 +131,6 @@ MeshReuse::MeshReuse() {
   detail::reused.emplace();
 }
 
-MeshReuse::~MeshReuse() {
-  detail::reused.reset();
-}
+MeshReuse::~MeshReuse() { detail::reused.reset(); }
 
 }  // namespace anvil::scene
