@@ -14,8 +14,8 @@
 // every resolution (cases/validation/README.md). The switch is Balsara's (1995), with the
 // whole deviatoric gradient where his has only the curl, since an isochoric straining has
 // none. The 1e-4 c/h keeps f finite at rest.
-// pair_forces.cpp runs it in the pass over the pairs it shares with the force and the
-// energy equation; artificial_viscosity.cpp runs it alone (with the consistent momentum).
+// viscosity_lanes.hpp has it four pairs at a time, for the pass over the pairs of the force
+// (pair_forces.cpp with the plain kernel, momentum.cpp with the consistent one).
 
 #include "anvil/config.hpp"
 

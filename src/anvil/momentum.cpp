@@ -2,7 +2,9 @@
 #include "anvil/lanes.hpp"
 #include "anvil/momentum.hpp"
 #include "anvil/passes.hpp"
+#include "anvil/viscosity_lanes.hpp"
 
+#include <optional>
 #include <vector>
 
 namespace anvil {
@@ -20,9 +22,15 @@ namespace anvil {
 // corrected gradient in the stress update that pairing is not an adjoint one, and without
 // viscosity its errors grow (cases/validation/README.md). With the plain kernel (A = 1,
 // b = 0) gt_ji = -gt_ij and this is eq (2) with sigma_i/(rho_i rho_j) for sigma_i/rho_i^2.
-template <int Dim>
-void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                         const CorrectionCoefficients<Dim>& rk) {
+//
+// The viscosity, when it is on, rides along (viscosity_lanes.hpp): its terms read the
+// positions, velocities and plain-kernel gradients this pass has at hand, and are added
+// after the force, as its own pass would add them.
+namespace {
+
+template <int Dim, bool Viscosity>
+void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>& rk,
+                     const PlainPairTerms<Dim>& joined) {
   using Mat = typename Particles<Dim>::Mat;
   using Vec = typename Particles<Dim>::Vec;
   // sigma_i and V_j once per particle.
@@ -38,11 +46,15 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
   const double* bs = rk.b.data()->data();
   const double* dAs = rk.dA.data()->data();
   const double* dbs = rk.db.data()->data();
+  std::optional<ViscosityLanes<Dim>> viscosity;
+  if constexpr (Viscosity) viscosity.emplace(p, *joined.viscosity);
+  const double* vs = p.v.data()->data();
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     using namespace lanes;
     const auto kernel_i = CorrectedKernel<Dim>{nl, rk}.row(i);
     // Four pairs at a time (lanes.hpp), each component of the sum in its lanes.
     std::array<D4, Dim> acc{};
+    typename ViscosityLanes<Dim>::Sums viscous;
     const std::size_t end = nl.end(i);
     for (std::size_t k = nl.begin(i); k < end; k += width) {
       // j may be a ghost of a distributed run: the halo sends it its coefficients.
@@ -79,16 +91,37 @@ void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
         }
         acc[a] += Vj * (si - sj);
       }
+      if constexpr (Viscosity) {
+        const auto vj = gather_rows<Dim>(vs, bl.j, Dim);
+        std::array<D4, Dim> vij, grad;
+        for (int d = 0; d < Dim; ++d) {
+          vij[d] = p.v[i][d] - vj[d];
+          grad[d] = f * xij[d];
+        }
+        viscosity->add(viscous, p, i, bl, xij, vij, grad, viscosity->neighbours(bl));
+      }
     }
     Vec sum;
     for (int a = 0; a < Dim; ++a) sum[a] = fold(acc[a]);
     p.a[i] += sum / p.rho[i];  // V_i / m_i
+    if constexpr (Viscosity) viscosity->finish(p, i, viscous, *joined.viscous_heating, joined.viscous_heating_to_energy);
   });
 }
 
-template void momentum_consistent<2>(Particles<2>&, const NeighbourList<2>&,
-                                     const CorrectionCoefficients<2>&);
-template void momentum_consistent<3>(Particles<3>&, const NeighbourList<3>&,
-                                     const CorrectionCoefficients<3>&);
+}  // namespace
+
+template <int Dim>
+void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>& rk,
+                         const PlainPairTerms<Dim>& joined) {
+  if (joined.viscosity != nullptr)
+    consistent_loop<Dim, true>(p, nl, rk, joined);
+  else
+    consistent_loop<Dim, false>(p, nl, rk, joined);
+}
+
+template void momentum_consistent<2>(Particles<2>&, const NeighbourList<2>&, const CorrectionCoefficients<2>&,
+                                     const PlainPairTerms<2>&);
+template void momentum_consistent<3>(Particles<3>&, const NeighbourList<3>&, const CorrectionCoefficients<3>&,
+                                     const PlainPairTerms<3>&);
 
 }  // namespace anvil

@@ -4,8 +4,10 @@
 #include "anvil/energy_equation.hpp"
 #include "anvil/momentum.hpp"
 #include "anvil/passes.hpp"
+#include "anvil/viscosity_lanes.hpp"
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace anvil {
@@ -21,7 +23,7 @@ template <int Dim, bool Momentum, bool Viscosity, bool Energy>
 void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& terms) {
   using Mat = typename Particles<Dim>::Mat;
   // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
-  // sigma/rho^2 for the energy equation, the compression share.
+  // sigma/rho^2 for the energy equation (the viscosity's: viscosity_lanes.hpp).
   std::vector<Mat> s, s_mean;
   if constexpr (Momentum || Energy) {
     if constexpr (Momentum) s.resize(p.size());
@@ -34,23 +36,8 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         s_mean[i] = energy_mean_stress((*terms.sigma_start)[i], (*terms.rho_start)[i], sigma, p.rho[i]);
     }
   }
-  const ArtificialViscosity* av = terms.viscosity;
-  const bool switched = Viscosity && av->compression_switch;
-  std::vector<double> share;
-  if (switched) {
-    share.resize(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-    for (std::size_t i = 0; i < p.size(); ++i)
-      share[i] = compression_share(p.strain_rate[i], p.spin[i], p.c[i], p.h[i]);
-  }
-  // The viscosity's per-particle scalars side by side (m, h, c, rho), so that a lane reads a
-  // neighbour's four with one load.
-  std::vector<std::array<double, 4>> scalars;
-  if constexpr (Viscosity) {
-    scalars.resize(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-    for (std::size_t i = 0; i < p.size(); ++i) scalars[i] = {p.m[i], p.h[i], p.c[i], p.rho[i]};
-  }
+  std::optional<ViscosityLanes<Dim>> viscosity;
+  if constexpr (Viscosity) viscosity.emplace(p, *terms.viscosity);
   const bool heat_to_de = terms.viscous_heating_to_energy;
   const double* xs = p.x.data()->data();
   const double* vs = p.v.data()->data();
@@ -59,8 +46,9 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     using namespace lanes;
     // Four pairs at a time (lanes.hpp); each part's sums in their own lanes.
-    std::array<D4, Dim> acc{}, acc_viscous{};
-    D4 heat = zero(), work = zero();
+    std::array<D4, Dim> acc{};
+    typename ViscosityLanes<Dim>::Sums viscous;
+    D4 work = zero();
     const std::size_t end = nl.end(i);
     for (std::size_t k = nl.begin(i); k < end; k += width) {
       const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
@@ -74,7 +62,7 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
       const D4 f = load(&nl.f[k], end - k);  // +0 past the list's end: no term there
       std::array<D4, 4> sj4;  // m, h, c, rho of the neighbours (with the viscosity)
       if constexpr (Viscosity)
-        sj4 = gather_rows<4>(scalars.data()->data(), bl.j, 4);
+        sj4 = viscosity->neighbours(bl);
       else
         sj4[0] = gather(p.m.data(), bl.j);
       const D4 mj = sj4[0];
@@ -100,35 +88,11 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         }
         work += mj * f * dot;
       }
-      if constexpr (Viscosity) {
-        // Pi_ij of the approaching pairs (artificial_viscosity.hpp), zero for the others.
-        D4 vx = vij[0] * xij[0], r2 = xij[0] * xij[0];
-        for (int d = 1; d < Dim; ++d) {
-          vx += vij[d] * xij[d];
-          r2 += xij[d] * xij[d];
-        }
-        const M4 approaching = bl.valid & (vx < 0.0);
-        if (any(approaching)) {
-          const D4 h = 0.5 * (p.h[i] + sj4[1]);
-          const D4 mu = h * vx / (r2 + av->eta_squared * h * h);
-          D4 pi = (-av->alpha * (0.5 * (p.c[i] + sj4[2])) * mu + av->beta * mu * mu) / (0.5 * (p.rho[i] + sj4[3]));
-          if (switched) pi *= 0.5 * (share[i] + gather(share.data(), bl.j));
-          pi = where(approaching, pi);
-          D4 vg = vij[0] * grad[0];
-          for (int d = 1; d < Dim; ++d) vg += vij[d] * grad[d];
-          for (int d = 0; d < Dim; ++d) acc_viscous[d] -= mj * pi * grad[d];
-          heat += mj * pi * vg;
-        }
-      }
+      if constexpr (Viscosity) viscosity->add(viscous, p, i, bl, xij, vij, grad, sj4);
     }
     if constexpr (Momentum)
       for (int d = 0; d < Dim; ++d) p.a[i][d] += fold(acc[d]);
-    if constexpr (Viscosity) {
-      const double h = 0.5 * fold(heat);
-      (*terms.viscous_heating)[i] = h;
-      for (int d = 0; d < Dim; ++d) p.a[i][d] += fold(acc_viscous[d]);
-      if (heat_to_de) p.de[i] += h;
-    }
+    if constexpr (Viscosity) viscosity->finish(p, i, viscous, *terms.viscous_heating, heat_to_de);
     if constexpr (Energy) p.de[i] -= 0.5 * fold(work);
   });
 }

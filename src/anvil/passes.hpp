@@ -35,7 +35,7 @@ void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials);
 
 // pair_forces.cpp: the plain-kernel pair terms of the step's end in one pass over the pairs,
 // any of: eq (2)'s internal force (momentum.cpp), the viscosity's Pi_ij and its heating
-// (artificial_viscosity.cpp; the heating goes to de too when viscous_heating_to_energy) and
+// (viscosity_lanes.hpp; the heating goes to de too when viscous_heating_to_energy) and
 // eq (3)'s pair work (energy_equation.cpp). The modules of the viscosity and the energy
 // equation join the pass (effects/); the solver runs the parts that are on together.
 template <int Dim>
@@ -54,17 +54,10 @@ void plain_pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Pla
 
 // momentum.cpp, with correction.momentum: consistent, the internal force as the adjoint of
 // the corrected velocity gradient. (The plain-kernel force is a part of plain_pair_terms.)
+// The viscosity's terms of `joined` (its other parts must be off) run in the same pass.
 template <int Dim>
-void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                         const CorrectionCoefficients<Dim>& rk);
-
-// artificial_viscosity.cpp: the Pi_ij terms of eqs (2) and (3) in a pass of their own (with
-// the consistent momentum). Adds to a; the heating (1/2 sum_j m_j Pi_ij v_ij . grad W_ij)
-// goes to viscous_heating and, with the energy equation on, to de.
-template <int Dim>
-void artificial_viscosity(Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                          const ArtificialViscosity& params, std::vector<double>& viscous_heating,
-                          bool energy_equation);
+void momentum_consistent(Particles<Dim>& p, const NeighbourList<Dim>& nl, const CorrectionCoefficients<Dim>& rk,
+                         const PlainPairTerms<Dim>& joined = {});
 
 // artificial_stress.cpp: Monaghan's (2000) anti-tensile-instability term, with W(dx, h) of
 // each particle's initial spacing as the reference; R holds each particle's R_i.

@@ -330,21 +330,23 @@ class SphSolver final : public Solver {
     // At start (dt = 0) this only records the step's start values for the energy equation.
     add({"advance_state", {}, Place::advance, true, {}}, [this, start] { advance_state(p_, state_.dt, start); });
     add({"equation_of_state", {}, Place::pressure, true, {}}, [this] { update_pressure(p_, cfg_.materials); });
-    if (consistent_momentum(cfg_)) {
-      // Reads j's correction coefficients too: gt_ji is j's corrected gradient.
-      add({"momentum", {}, Place::forces, true, {"x", "m", "rho", "p", "S", "correction"}},
-          [this] { momentum_consistent(p_, nl_, rk_); });
-    } else {
-      // The plain kernel's force with the parts the modules joined: one pass over the pairs
-      // (pair_forces.cpp), named pair_forces when it runs more than the force.
-      PlainPairTerms<Dim> terms = plan.pair;
+    // The force with the parts the modules joined, in one pass over the pairs, named
+    // pair_forces when it runs more than the force: the plain kernel's (pair_forces.cpp), or
+    // the consistent one (momentum.cpp), which reads j's correction coefficients too (gt_ji is
+    // j's corrected gradient) and carries the viscosity only.
+    const bool consistent = consistent_momentum(cfg_);
+    StageInfo info{"momentum", {"momentum"}, Place::forces, true, {"x", "m", "rho", "p", "S"}};
+    if (consistent) info.neighbour_reads.push_back("correction");
+    for (const auto& part : plan.pair_parts) info.parts.push_back(part);
+    for (const auto& field : plan.pair_reads)
+      if (std::find(info.neighbour_reads.begin(), info.neighbour_reads.end(), field) == info.neighbour_reads.end())
+        info.neighbour_reads.push_back(field);
+    if (info.parts.size() > 1) info.name = "pair_forces";
+    PlainPairTerms<Dim> terms = plan.pair;
+    if (consistent)
+      add(info, [this, terms] { momentum_consistent(p_, nl_, rk_, terms); });
+    else {
       terms.momentum = true;
-      StageInfo info{"momentum", {"momentum"}, Place::forces, true, {"x", "m", "rho", "p", "S"}};
-      for (const auto& part : plan.pair_parts) info.parts.push_back(part);
-      for (const auto& field : plan.pair_reads)
-        if (std::find(info.neighbour_reads.begin(), info.neighbour_reads.end(), field) == info.neighbour_reads.end())
-          info.neighbour_reads.push_back(field);
-      if (info.parts.size() > 1) info.name = "pair_forces";
       add(info, [this, terms] { plain_pair_terms(p_, nl_, terms); });
     }
     add({"kick", {}, Place::kick, false, {}}, [this, start] { kick(p_, state_.dt, start); });

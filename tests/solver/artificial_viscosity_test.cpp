@@ -1,4 +1,4 @@
-// The compression switch of the artificial viscosity (artificial_viscosity.cpp) against the
+// The compression switch of the artificial viscosity (artificial_viscosity.hpp) against the
 // share of the velocity gradient that changes volume, on the interior of a regular 3-D
 // lattice moving with a linear velocity field v = G x, whose SPH gradient there is G to
 // about 1e-4 (the plain kernel's first moment on a lattice at h = 1.5 dx, sum_j V_j x_ji
@@ -34,7 +34,7 @@ double switched_over_plain(const Mat3& G) {
     av.compression_switch = switched;
     test::viscous_heating(p).assign(p.size(), 0.0);
     for (auto& a : p.a) a.setZero();
-    artificial_viscosity(p, nl, av, test::viscous_heating(p), false);
+    plain_pair_terms(p, nl, PlainPairTerms<3>{.viscosity = &av, .viscous_heating = &test::viscous_heating(p)});
     double sum = 0.0;
     for (std::size_t i = 0; i < p.owned; ++i)
       if ((p.x[i].array() > 6e-3).all() && (p.x[i].array() < 12e-3).all()) sum += test::viscous_heating(p)[i];

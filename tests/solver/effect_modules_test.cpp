@@ -73,7 +73,8 @@ TEST(EffectModules, NeighbourReadsAreRegisteredFields) {
   }
 }
 
-// The fused pair pass names its parts; the consistent momentum runs the three apart.
+// The fused pair pass names its parts; the consistent momentum carries the viscosity and
+// leaves the energy equation to a pass of its own.
 TEST(EffectModules, PairPassListsItsParts) {
   SimulationConfig c = everything_on(2);
   auto s = Solver::create(c);
@@ -87,8 +88,16 @@ TEST(EffectModules, PairPassListsItsParts) {
 
   c.effects.correction->consistent_momentum = true;
   s = Solver::create(c);
-  EXPECT_LT(s->stage_of("momentum"), s->stage_of("artificial_viscosity"));
-  EXPECT_LT(s->stage_of("artificial_viscosity"), s->stage_of("energy_equation"));
+  const int consistent = s->stage_of("momentum");
+  ASSERT_GE(consistent, 0);
+  const StageInfo carried = s->stages()[static_cast<std::size_t>(consistent)];
+  EXPECT_EQ(carried.name, "pair_forces");
+  EXPECT_EQ(carried.parts, (std::vector<std::string>{"momentum", "artificial_viscosity"}));
+  EXPECT_EQ(s->stage_of("artificial_viscosity"), consistent);
+  EXPECT_LT(consistent, s->stage_of("energy_equation"));
+  for (const char* field : {"correction", "v", "c", "strain_rate"})  // what the halo sends before it
+    EXPECT_NE(std::find(carried.neighbour_reads.begin(), carried.neighbour_reads.end(), field),
+              carried.neighbour_reads.end()) << field;
 }
 
 // An effect that is off has no module, no field and no stage.

@@ -102,35 +102,44 @@ void consistent_force_balances_stress_power() {
   EXPECT_GT(std::abs(plain.work + b.heating), 0.05 * b.scale);
 }
 
+// A disordered state with sound speeds, velocity gradients and accelerations, for the
+// viscosity and its compression switch.
+template <int Dim>
+Particles<Dim> viscous_state() {
+  auto q = random_state<Dim>(7);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  q.c.assign(q.size(), 0.0);
+  test::viscous_heating(q).assign(q.size(), 0.0);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    q.c[i] = 5000.0 * (1 + 0.1 * u(rng));
+    Mat3 g;
+    for (int k = 0; k < 9; ++k) g(k / 3, k % 3) = 1e5 * u(rng);
+    q.strain_rate[i] = 0.5 * (g + g.transpose());
+    q.spin[i] = 0.5 * (g - g.transpose());
+    // What earlier stages added: the order of the additions to a then shows in its bits.
+    for (int d = 0; d < Dim; ++d) q.a[i][d] = 1e7 * u(rng);
+  }
+  return q;
+}
+
 // The solver runs the plain force, the viscosity (with its compression switch) and the energy
 // equation's pair work in one pass over the pairs (pair_forces.cpp): it must give the same
 // bits as the three passes one after the other, which the rest of this file tests.
 template <int Dim>
 void fused_pass_equals_separate_passes() {
-  const auto state = [] {
-    auto q = random_state<Dim>(7);
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    q.c.assign(q.size(), 0.0);
-    test::viscous_heating(q).assign(q.size(), 0.0);
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      q.c[i] = 5000.0 * (1 + 0.1 * u(rng));
-      Mat3 g;
-      for (int k = 0; k < 9; ++k) g(k / 3, k % 3) = 1e5 * u(rng);
-      q.strain_rate[i] = 0.5 * (g + g.transpose());
-      q.spin[i] = 0.5 * (g - g.transpose());
-    }
-    return q;
-  };
-  auto p = state();
-  auto separate = state();
+  auto p = viscous_state<Dim>();
+  auto separate = viscous_state<Dim>();
   NeighbourList<Dim> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
   ArtificialViscosity av;
   av.compression_switch = true;
   plain_pair_terms(separate, nl, PlainPairTerms<Dim>{.momentum = true});
-  artificial_viscosity(separate, nl, av, test::viscous_heating(separate), true);
+  plain_pair_terms(separate, nl,
+                   PlainPairTerms<Dim>{.viscosity = &av,
+                                       .viscous_heating = &test::viscous_heating(separate),
+                                       .viscous_heating_to_energy = true});
   plain_pair_terms(separate, nl,
                    PlainPairTerms<Dim>{.rho_start = &test::rho_start(separate), .sigma_start = &test::sigma_start(separate)});
   plain_pair_terms(p, nl,
@@ -150,6 +159,42 @@ void fused_pass_equals_separate_passes() {
   EXPECT_GT(heated, p.owned / 2);  // the viscosity did act: random velocities approach
 }
 
+// The consistent force carries the viscosity in its pass over the pairs (momentum.cpp): the
+// same bits as the force and then the viscosity's own pass.
+template <int Dim>
+void consistent_pass_carries_the_viscosity_bit_for_bit() {
+  auto p = viscous_state<Dim>();
+  auto separate = viscous_state<Dim>();
+  NeighbourList<Dim> nl;
+  nl.build(p.x, p.h, p.owned, 2.0);
+  nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
+  CorrectionCoefficients<Dim> rk;
+  compute_kernel_correction(p, nl, 1e8, rk);
+  ArtificialViscosity av;
+  av.compression_switch = true;
+  momentum_consistent(separate, nl, rk);
+  plain_pair_terms(separate, nl,
+                   PlainPairTerms<Dim>{.viscosity = &av,
+                                       .viscous_heating = &test::viscous_heating(separate),
+                                       .viscous_heating_to_energy = true});
+  momentum_consistent(p, nl, rk,
+                      PlainPairTerms<Dim>{.viscosity = &av,
+                                          .viscous_heating = &test::viscous_heating(p),
+                                          .viscous_heating_to_energy = true});
+  std::size_t heated = 0, moved = 0;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    for (int d = 0; d < Dim; ++d) ASSERT_EQ(p.a[i][d], separate.a[i][d]) << i;
+    ASSERT_EQ(p.de[i], separate.de[i]) << i;
+    ASSERT_EQ(test::viscous_heating(p)[i], test::viscous_heating(separate)[i]) << i;
+    heated += test::viscous_heating(p)[i] > 0.0;
+    moved += p.a[i].norm() > 0.0;
+  }
+  EXPECT_GT(heated, p.owned / 2);  // the viscosity did act: random velocities approach
+  EXPECT_GT(moved, p.owned / 2);   // and so did the force
+}
+
+TEST(EnergyEquation, ConsistentPassCarriesTheViscosity2D) { consistent_pass_carries_the_viscosity_bit_for_bit<2>(); }
+TEST(EnergyEquation, ConsistentPassCarriesTheViscosity3D) { consistent_pass_carries_the_viscosity_bit_for_bit<3>(); }
 TEST(EnergyEquation, FusedPassEqualsSeparatePasses2D) { fused_pass_equals_separate_passes<2>(); }
 TEST(EnergyEquation, FusedPassEqualsSeparatePasses3D) { fused_pass_equals_separate_passes<3>(); }
 TEST(EnergyEquation, HeatingBalancesInternalForceWork2D) { heating_balances_force_work<2>(); }

@@ -1,6 +1,6 @@
-// Artificial viscosity (artificial_viscosity.hpp): joins the plain-kernel pair pass, or runs
-// a pass of its own beside the consistent momentum. Owns its heating per unit mass, which the
-// energy ledger integrates as the viscous dissipation.
+// Artificial viscosity (artificial_viscosity.hpp): joins the pass over the pairs of the force,
+// the plain-kernel one or the consistent one (viscosity_lanes.hpp). Owns its heating per unit
+// mass, which the energy ledger integrates as the viscous dissipation.
 
 #include "anvil/effects/effect.hpp"
 #include "anvil/rules.hpp"
@@ -23,11 +23,6 @@ class ViscosityModule final : public Effect<Dim> {
     // Pi_ij reads x, v, h, c and rho of j; the switch, the strain rate and spin of j.
     std::vector<std::string> reads{"x", "v", "h", "c", "rho", "m"};
     if (params_.compression_switch) reads.insert(reads.end(), {"strain_rate", "spin"});
-    if (consistent_momentum(s_.config)) {
-      plan.add({"artificial_viscosity", {}, Place::forces, true, reads},
-               [this, energy] { artificial_viscosity(s_.p, s_.nl, params_, heating_, energy); });
-      return;
-    }
     plan.pair.viscosity = &params_;
     plan.pair.viscous_heating = &heating_;
     plan.pair.viscous_heating_to_energy = energy;
