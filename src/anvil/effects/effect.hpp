@@ -62,8 +62,8 @@ inline bool any_plastic(const SimulationConfig& c) {
     if (is_plastic(m)) return true;
   return false;
 }
-// The force as the adjoint of the corrected velocity gradient (momentum.cpp): the force, the
-// viscosity and the energy equation then run in passes of their own.
+// The force as the adjoint of the corrected velocity gradient (momentum.cpp): the viscosity
+// then joins that pass over the pairs, the energy equation runs in a pass of its own.
 inline bool consistent_momentum(const SimulationConfig& c) {
   return c.effects.correction && c.effects.correction->consistent_momentum;
 }
