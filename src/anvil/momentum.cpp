@@ -104,7 +104,8 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
     Vec sum;
     for (int a = 0; a < Dim; ++a) sum[a] = fold(acc[a]);
     p.a[i] += sum / p.rho[i];  // V_i / m_i
-    if constexpr (Viscosity) viscosity->finish(p, i, viscous, *joined.viscous_heating, joined.viscous_heating_to_energy);
+    if constexpr (Viscosity)
+      viscosity->finish(p, i, viscous, *joined.viscous_heating, joined.viscous_heating_to_energy);
   });
 }
 

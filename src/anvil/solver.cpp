@@ -343,9 +343,9 @@ class SphSolver final : public Solver {
         info.neighbour_reads.push_back(field);
     if (info.parts.size() > 1) info.name = "pair_forces";
     PlainPairTerms<Dim> terms = plan.pair;
-    if (consistent)
+    if (consistent) {
       add(info, [this, terms] { momentum_consistent(p_, nl_, rk_, terms); });
-    else {
+    } else {
       terms.momentum = true;
       add(info, [this, terms] { plain_pair_terms(p_, nl_, terms); });
     }
