@@ -24,6 +24,12 @@ namespace anvil {
 // spin (L - L^T)/2, and eq (1) (corrected: eq (19)), drho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij.
 template <int Dim, class K>
 void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel);
+// The same with the corrected kernel, each particle's correction coefficients (eqs (5)-(8),
+// into rk) computed in the same pass just before its rates: the result of
+// compute_kernel_correction() and then the pass above, bit for bit.
+template <int Dim>
+void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl, double max_condition,
+                                 CorrectionCoefficients<Dim>& rk);
 
 // pressure.cpp: p and the bulk sound speed from each body's equation of state.
 template <int Dim>

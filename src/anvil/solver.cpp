@@ -319,13 +319,21 @@ class SphSolver final : public Solver {
       }
       nl_.evaluate_kernel(p_.x, p_.h, cfg_.effects.kernel);
     });
-    // Eqs (19)-(20): continuity and velocity gradient, one pair loop, with the corrected
-    // kernel when the correction is on.
-    const StageInfo gradient{"velocity_gradient_continuity", {}, Place::rates, true, {"x", "v", "m", "rho"}};
-    if (cfg_.effects.correction)
-      add(gradient, [this] { velocity_gradient_and_continuity(p_, CorrectedKernel<Dim>{nl_, rk_}); });
-    else
+    // Eqs (19)-(20): continuity and velocity gradient, one pair loop; with the correction,
+    // each particle's coefficients (eqs (5)-(8)) first, in the same pass.
+    StageInfo gradient{"velocity_gradient_continuity", {}, Place::rates, true, {"x", "v", "m", "rho"}};
+    if (plan.rates_correction) {
+      gradient.name = "corrected_rates";
+      gradient.parts = {"kernel_correction", "velocity_gradient_continuity"};
+      for (const auto& field : plan.rates_reads)
+        if (std::find(gradient.neighbour_reads.begin(), gradient.neighbour_reads.end(), field) ==
+            gradient.neighbour_reads.end())
+          gradient.neighbour_reads.push_back(field);
+      const double limit = *plan.rates_correction;
+      add(gradient, [this, limit] { kernel_correction_and_rates(p_, nl_, limit, rk_); });
+    } else {
       add(gradient, [this] { velocity_gradient_and_continuity(p_, PlainKernel<Dim>{nl_}); });
+    }
     add({"stress_rate", {}, Place::rates, true, {}}, [this] { stress_rate(p_, cfg_.materials); });
     // At start (dt = 0) this only records the step's start values for the energy equation.
     add({"advance_state", {}, Place::advance, true, {}}, [this, start] { advance_state(p_, state_.dt, start); });

@@ -1,6 +1,7 @@
 #include "anvil/isa.hpp"
 #include "anvil/lanes.hpp"
 #include "anvil/passes.hpp"
+#include "anvil/rk_particle.hpp"
 
 #include <vector>
 
@@ -11,47 +12,78 @@ namespace anvil {
 //   drho_i/dt  = sum_j m_j (v_i - v_j) . grad W_ij        (eq (1); corrected: eq (19)),
 // the corrected gradient evaluated once per pair for both. In 2-D the 3x3 strain rate and spin
 // have no out-of-plane components (plane strain).
-template <int Dim, class K>
-void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
+namespace {
+
+// Particle i's rates from the kernel as i sees it (K::Row) and V_j = volume[j].
+template <int Dim, class Row>
+ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const NeighbourList<Dim>& nl, const double* volume,
+                                  const Row& kernel_i, std::size_t i) {
+  using namespace lanes;
   using Mat = typename Particles<Dim>::Mat;
-  const auto& nl = kernel.nl;
-  std::vector<double> volume(p.size());  // V_j once per particle, not once per pair
+  // Four pairs at a time (lanes.hpp), each sum in its lanes.
+  D4 L_lanes[Dim][Dim] = {};
+  D4 drho_lanes = zero();
+  const std::size_t end = nl.end(i);
+  for (std::size_t k = nl.begin(i); k < end; k += width) {
+    const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+    const auto xj = gather_rows<Dim>(p.x.data()->data(), bl.j, Dim);
+    const auto vj = gather_rows<Dim>(p.v.data()->data(), bl.j, Dim);
+    std::array<D4, Dim> xij;
+    for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - xj[d];
+    const std::array<D4, Dim> g = kernel_i.gradient(load(&nl.w[k], end - k), load(&nl.f[k], end - k), xij);
+    const D4 mj = where(bl.valid, gather(p.m.data(), bl.j));
+    const D4 Vj = where(bl.valid, gather(volume, bl.j));
+    for (int a = 0; a < Dim; ++a) {
+      const D4 vji = vj[a] - p.v[i][a];
+      drho_lanes -= mj * (vji * g[a]);
+      for (int b = 0; b < Dim; ++b) L_lanes[a][b] += Vj * vji * g[b];
+    }
+  }
+  double L[Dim][Dim];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = 0; b < Dim; ++b) L[a][b] = fold(L_lanes[a][b]);
+  const double drho = fold(drho_lanes);
+  p.drho[i] = drho;
+  Mat& Li = p.L[i];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = 0; b < Dim; ++b) Li(a, b) = L[a][b];
+  const Mat3 L3 = embed<Dim>(Li);
+  p.strain_rate[i] = 0.5 * (L3 + L3.transpose());
+  p.spin[i] = 0.5 * (L3 - L3.transpose());
+}
+
+template <int Dim>
+std::vector<double> volumes(const Particles<Dim>& p) {  // V_j once per particle, not once per pair
+  std::vector<double> volume(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
+  return volume;
+}
+
+}  // namespace
+
+template <int Dim, class K>
+void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
+  const std::vector<double> volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
-    using namespace lanes;
-    const auto kernel_i = kernel.row(i);
-    // Four pairs at a time (lanes.hpp), each sum in its lanes.
-    D4 L_lanes[Dim][Dim] = {};
-    D4 drho_lanes = zero();
-    const std::size_t end = nl.end(i);
-    for (std::size_t k = nl.begin(i); k < end; k += width) {
-      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
-      const auto xj = gather_rows<Dim>(p.x.data()->data(), bl.j, Dim);
-      const auto vj = gather_rows<Dim>(p.v.data()->data(), bl.j, Dim);
-      std::array<D4, Dim> xij;
-      for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - xj[d];
-      const std::array<D4, Dim> g = kernel_i.gradient(load(&nl.w[k], end - k), load(&nl.f[k], end - k), xij);
-      const D4 mj = where(bl.valid, gather(p.m.data(), bl.j));
-      const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
-      for (int a = 0; a < Dim; ++a) {
-        const D4 vji = vj[a] - p.v[i][a];
-        drho_lanes -= mj * (vji * g[a]);
-        for (int b = 0; b < Dim; ++b) L_lanes[a][b] += Vj * vji * g[b];
-      }
-    }
-    double L[Dim][Dim];
-    for (int a = 0; a < Dim; ++a)
-      for (int b = 0; b < Dim; ++b) L[a][b] = fold(L_lanes[a][b]);
-    const double drho = fold(drho_lanes);
-    p.drho[i] = drho;
-    Mat& Li = p.L[i];
-    for (int a = 0; a < Dim; ++a)
-      for (int b = 0; b < Dim; ++b) Li(a, b) = L[a][b];
-    const Mat3 L3 = embed<Dim>(Li);
-    p.strain_rate[i] = 0.5 * (L3 + L3.transpose());
-    p.spin[i] = 0.5 * (L3 - L3.transpose());
+    rates_of_particle(p, kernel.nl, volume.data(), kernel.row(i), i);
   });
+}
+
+// Each particle's correction coefficients (rk_particle.hpp), then at once its rates with them:
+// i's neighbours are read from the caches the second time. The same bits as the two passes
+// one after the other (the rates of i read only i's coefficients).
+template <int Dim>
+void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl, double max_condition,
+                                 CorrectionCoefficients<Dim>& rk) {
+  rk_detail::prepare(rk, p.owned);
+  const std::vector<double> volume = volumes(p);
+  const CorrectedKernel<Dim> kernel{nl, rk};
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
+    rk_detail::correct_particle(i, p, nl, volume.data(), max_condition, rk);
+    rates_of_particle(p, nl, volume.data(), kernel.row(i), i);
+  });
+  rk_detail::count_fallbacks(rk);
 }
 
 template void velocity_gradient_and_continuity<2, PlainKernel<2>>(Particles<2>&, const PlainKernel<2>&);
@@ -60,5 +92,10 @@ template void velocity_gradient_and_continuity<2, CorrectedKernel<2>>(Particles<
                                                                       const CorrectedKernel<2>&);
 template void velocity_gradient_and_continuity<3, CorrectedKernel<3>>(Particles<3>&,
                                                                       const CorrectedKernel<3>&);
+
+template void kernel_correction_and_rates<2>(Particles<2>&, const NeighbourList<2>&, double,
+                                             CorrectionCoefficients<2>&);
+template void kernel_correction_and_rates<3>(Particles<3>&, const NeighbourList<3>&, double,
+                                             CorrectionCoefficients<3>&);
 
 }  // namespace anvil

@@ -1,5 +1,6 @@
 // The reproducing-kernel correction (eqs (5)-(8)): the paper's Fig. 1 / Fig. 2 test rebuilt,
 // exact reproduction of linear fields and their gradients, and the plain-kernel fallback.
+#include "anvil/passes.hpp"
 #include "anvil/rk_correction.hpp"
 #include "support.hpp"
 
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 #include <random>
 
@@ -257,6 +259,55 @@ TEST(RkCorrection, IllConditionedFallsBackToPlainKernel) {
   EXPECT_EQ(rk.A[0], 1.0);
   EXPECT_EQ(rk.b[0].norm(), 0.0);
 }
+
+// The solver computes each particle's coefficients in the rates' pass, just before its
+// corrected velocity gradient (kernel_correction_and_rates). That must give the bits of the
+// correction's pass followed by the rates' pass: the coefficients, the fallback flags and
+// count, L, drho/dt, strain rate and spin, compared byte for byte, at the default condition
+// limit and at one low enough that part of the particles (the boundary's) fall back.
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+template <int Dim>
+void rates_pass_gives_the_two_passes_bits() {
+  auto c = make_cloud<Dim>(Dim == 2 ? 1.0 / 25 : 1.0 / 10, 0.2);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& v : c.p.v)
+    for (int d = 0; d < Dim; ++d) v[d] = 50.0 * u(rng);
+  for (auto& rho : c.p.rho) rho *= 1.0 + 0.01 * u(rng);
+  for (const double limit : {1e8, 8.0}) {  // ratios: about 4 inside, up to 12-13 at a corner
+    CorrectionCoefficients<Dim> apart, joined;
+    compute_kernel_correction(c.p, c.nl, limit, apart);
+    velocity_gradient_and_continuity(c.p, CorrectedKernel<Dim>{c.nl, apart});
+    const auto L = c.p.L;
+    const auto drho = c.p.drho;
+    const auto strain_rate = c.p.strain_rate;
+    const auto spin = c.p.spin;
+    for (auto& Li : c.p.L) Li.setConstant(7.0);  // what the pass must overwrite
+    for (auto& d : c.p.drho) d = 7.0;
+    kernel_correction_and_rates(c.p, c.nl, limit, joined);
+    EXPECT_TRUE(same_bytes(apart.A, joined.A)) << limit;
+    EXPECT_TRUE(same_bytes(apart.b, joined.b)) << limit;
+    EXPECT_TRUE(same_bytes(apart.dA, joined.dA)) << limit;
+    EXPECT_TRUE(same_bytes(apart.db, joined.db)) << limit;
+    EXPECT_TRUE(same_bytes(apart.fallback, joined.fallback)) << limit;
+    EXPECT_EQ(apart.fallbacks, joined.fallbacks) << limit;
+    EXPECT_TRUE(same_bytes(L, c.p.L)) << limit;
+    EXPECT_TRUE(same_bytes(drho, c.p.drho)) << limit;
+    EXPECT_TRUE(same_bytes(strain_rate, c.p.strain_rate)) << limit;
+    EXPECT_TRUE(same_bytes(spin, c.p.spin)) << limit;
+    if (limit < 1e8) {  // the fallback's branch is taken, by some particles only
+      EXPECT_GT(joined.fallbacks, 0u);
+      EXPECT_LT(joined.fallbacks, c.p.owned);
+    }
+  }
+}
+
+TEST(RkCorrection, CoefficientsInTheRatesPassGiveTheTwoPassesBits2D) { rates_pass_gives_the_two_passes_bits<2>(); }
+TEST(RkCorrection, CoefficientsInTheRatesPassGiveTheTwoPassesBits3D) { rates_pass_gives_the_two_passes_bits<3>(); }
 
 }  // namespace
 }  // namespace anvil

@@ -1,8 +1,9 @@
-// The kernel correction, eqs (5)-(8) (rk_correction.hpp): its coefficients, computed after
-// the neighbour search, give the corrected velocity gradient and continuity of eqs (19)-(20)
-// (and, with momentum: consistent, the force). The coefficients are the solver's (the core
-// rate stage reads them); this module computes them and publishes where the correction fell
-// back to the plain kernel.
+// The kernel correction, eqs (5)-(8) (rk_correction.hpp): its coefficients give the corrected
+// velocity gradient and continuity of eqs (19)-(20) (and, with momentum: consistent, the
+// force). The coefficients are the solver's; this module has them computed in the core rate
+// stage's pass, each particle's just before its rates (stage corrected_rates, parts
+// kernel_correction and velocity_gradient_continuity), and publishes where the correction
+// fell back to the plain kernel.
 
 #include "anvil/effects/effect.hpp"
 #include "anvil/output/checkpoint_file.hpp"
@@ -24,9 +25,7 @@ class CorrectionModule final : public Effect<Dim> {
     });
   }
   void add_stages(StagePlan<Dim>& plan) override {
-    plan.add({"kernel_correction", {}, Place::kernel, true, {"x", "m", "rho", "h"}}, [this] {
-      compute_kernel_correction(s_.p, s_.nl, s_.config.effects.correction->max_condition, s_.rk);
-    });
+    plan.join_rates_pass(s_.config.effects.correction->max_condition, {"x", "m", "rho", "h"});
   }
   std::vector<std::pair<std::string, std::size_t>> memory() const override {
     return {{"kernel correction", s_.rk.bytes()}};

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -69,19 +70,28 @@ inline bool consistent_momentum(const SimulationConfig& c) {
 }
 
 // What the modules add to the step: stages of their own, parts of the plain-kernel pair
-// pass, and what the leapfrog carries for them.
+// pass and of the rates' pass, and what the leapfrog carries for them.
 template <int Dim>
 struct StagePlan {
   std::vector<Stage<Dim>> stages;
   PlainPairTerms<Dim> pair;                  // the pass's terms (the solver turns the force on)
   std::vector<std::string> pair_parts;       // the parts the modules added to it, in order
   std::vector<std::string> pair_reads;       // the fields they read from neighbours
+  // With the kernel correction: its condition limit and the fields it reads from neighbours.
+  // Each particle's coefficients are computed in the rates' pass over the pairs, just before
+  // its corrected velocity gradient (velocity_gradient.cpp), not in a pass of their own.
+  std::optional<double> rates_correction;
+  std::vector<std::string> rates_reads;
   const StepStart<Dim>* step_start = nullptr;  // the energy equation's start values
   const std::vector<typename Particles<Dim>::Vec>* drift_velocity = nullptr;  // XSPH's
 
   void add(StageInfo info, std::function<void()> run) {
     if (info.parts.empty()) info.parts = {info.name};
     stages.push_back({std::move(info), std::move(run), 0.0});
+  }
+  void join_rates_pass(double max_condition, const std::vector<std::string>& reads) {
+    rates_correction = max_condition;
+    rates_reads = reads;
   }
   void join_pair_pass(std::string part, const std::vector<std::string>& reads) {
     pair_parts.push_back(std::move(part));
