@@ -71,8 +71,7 @@ struct Particles {
   std::vector<Vec> x_at_build;
   // ---- derived each evaluation ----
   std::vector<double> p, c;     // pressure, bulk sound speed from the equation of state (time_step.cpp adds 4G/(3 rho))
-  std::vector<Mat> L;           // velocity gradient dv^a/dx^b
-  std::vector<Mat3> strain_rate, spin;  // 3x3 so that 2-D plane strain needs no special case
+  std::vector<Mat> L;           // velocity gradient dv^a/dx^b; strain_rate() and spin() are its parts
   // ---- rates ----
   std::vector<Vec> a;
   std::vector<double> drho, de;
@@ -85,7 +84,7 @@ struct Particles {
   void allocate(std::size_t n) {
     for (auto* f : {&x, &v, &x0, &a}) f->assign(n, Vec::Zero());
     for (auto* f : {&m, &rho, &e, &h, &spacing, &p, &c, &drho, &de}) f->assign(n, 0.0);
-    for (auto* f : {&S, &strain_rate, &spin, &dS}) f->assign(n, Mat3::Zero());
+    for (auto* f : {&S, &dS}) f->assign(n, Mat3::Zero());
     L.assign(n, Mat::Zero());
     body.assign(n, 0);
     id.assign(n, 0);
@@ -100,7 +99,7 @@ struct Particles {
   void for_each_array(F&& f) {
     f("x", x), f("v", v), f("x0", x0), f("m", m), f("rho", rho), f("e", e), f("S", S);
     f("h", h), f("spacing", spacing), f("body", body), f("id", id), f("x_at_build", x_at_build);
-    f("p", p), f("c", c), f("L", L), f("strain_rate", strain_rate), f("spin", spin);
+    f("p", p), f("c", c), f("L", L);
     f("a", a), f("drho", drho), f("de", de), f("dS", dS);
     fields.for_each(f);
   }
@@ -110,6 +109,10 @@ struct Particles {
   }
 
   std::size_t size() const { return x.size(); }
+  // The strain rate (L + L^T)/2 and the spin (L - L^T)/2 of particle i, 3x3 so that 2-D
+  // plane strain needs no special case; computed where they are used, not stored.
+  Mat3 strain_rate(std::size_t i) const;
+  Mat3 spin(std::size_t i) const;
   // The total stress in the body's plane, sigma = S - p I (S's Dim x Dim block; plane strain
   // keeps S_zz out of the forces).
   Mat total_stress(std::size_t i) const {
@@ -164,6 +167,17 @@ inline Mat3 embed(const Eigen::Matrix<double, Dim, Dim>& m) {
   Mat3 out = Mat3::Zero();
   out.template topLeftCorner<Dim, Dim>() = m;
   return out;
+}
+
+template <int Dim>
+inline Mat3 Particles<Dim>::strain_rate(std::size_t i) const {
+  const Mat3 L3 = embed<Dim>(L[i]);
+  return 0.5 * (L3 + L3.transpose());
+}
+template <int Dim>
+inline Mat3 Particles<Dim>::spin(std::size_t i) const {
+  const Mat3 L3 = embed<Dim>(L[i]);
+  return 0.5 * (L3 - L3.transpose());
 }
 
 }  // namespace anvil

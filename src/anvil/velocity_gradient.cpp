@@ -47,9 +47,6 @@ ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const NeighbourList<Dim>& n
   Mat& Li = p.L[i];
   for (int a = 0; a < Dim; ++a)
     for (int b = 0; b < Dim; ++b) Li(a, b) = L[a][b];
-  const Mat3 L3 = embed<Dim>(Li);
-  p.strain_rate[i] = 0.5 * (L3 + L3.transpose());
-  p.spin[i] = 0.5 * (L3 - L3.transpose());
 }
 
 template <int Dim>

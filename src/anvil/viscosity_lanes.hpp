@@ -28,7 +28,7 @@ class ViscosityLanes {
     if (!av_.compression_switch) return;
     share_.resize(n);
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
-    for (std::size_t i = 0; i < n; ++i) share_[i] = compression_share(p.strain_rate[i], p.spin[i], p.c[i], p.h[i]);
+    for (std::size_t i = 0; i < n; ++i) share_[i] = compression_share(p.strain_rate(i), p.spin(i), p.c[i], p.h[i]);
   }
 
   struct Sums {

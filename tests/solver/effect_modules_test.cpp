@@ -95,7 +95,7 @@ TEST(EffectModules, PairPassListsItsParts) {
   EXPECT_EQ(carried.parts, (std::vector<std::string>{"momentum", "artificial_viscosity"}));
   EXPECT_EQ(s->stage_of("artificial_viscosity"), consistent);
   EXPECT_LT(consistent, s->stage_of("energy_equation"));
-  for (const char* field : {"correction", "v", "c", "strain_rate"})  // what the halo sends before it
+  for (const char* field : {"correction", "v", "c", "L"})  // what the halo sends before it
     EXPECT_NE(std::find(carried.neighbour_reads.begin(), carried.neighbour_reads.end(), field),
               carried.neighbour_reads.end()) << field;
 }
@@ -105,7 +105,7 @@ TEST(EffectModules, NothingOfAnEffectThatIsOff) {
   const auto s = Solver::create(block(2));
   EXPECT_TRUE(s->effects().empty());
   const std::vector<std::string> core{"x", "v", "x0", "m", "rho", "e", "S", "h", "spacing", "body", "id",
-                                      "x_at_build", "p", "c", "L", "strain_rate", "spin", "a", "drho", "de", "dS"};
+                                      "x_at_build", "p", "c", "L", "a", "drho", "de", "dS"};
   EXPECT_EQ(s->particle_fields(), core);
   for (const auto& stage : s->stages()) EXPECT_NE(stage.name, "gravity");
 }

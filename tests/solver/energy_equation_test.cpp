@@ -113,10 +113,7 @@ Particles<Dim> viscous_state() {
   test::viscous_heating(q).assign(q.size(), 0.0);
   for (std::size_t i = 0; i < q.size(); ++i) {
     q.c[i] = 5000.0 * (1 + 0.1 * u(rng));
-    Mat3 g;
-    for (int k = 0; k < 9; ++k) g(k / 3, k % 3) = 1e5 * u(rng);
-    q.strain_rate[i] = 0.5 * (g + g.transpose());
-    q.spin[i] = 0.5 * (g - g.transpose());
+    for (int k = 0; k < Dim * Dim; ++k) q.L[i](k / Dim, k % Dim) = 1e5 * u(rng);
     // What earlier stages added: the order of the additions to a then shows in its bits.
     for (int d = 0; d < Dim; ++d) q.a[i][d] = 1e7 * u(rng);
   }

@@ -83,7 +83,7 @@ TEST(Objectivity, RigidRotationKeepsStressInvariants) {
   const Mat3 expected = R * S0 * R.transpose();
   double strain_rate = 0, invariant = 0, rotated = 0;
   for (std::size_t i = 0; i < d.p.owned; ++i) {
-    strain_rate = std::max(strain_rate, d.p.strain_rate[i].norm() / omega);
+    strain_rate = std::max(strain_rate, d.p.strain_rate(i).norm() / omega);
     invariant = std::max(invariant, std::abs(von_mises(d.p.S[i]) / von_mises(S0) - 1.0));
     rotated = std::max(rotated, (d.p.S[i] - expected).norm() / S0.norm());
   }
@@ -98,7 +98,7 @@ TEST(Objectivity, RigidRotationKeepsStressInvariants) {
   // The plain kernel: a strain rate that is not there, at the boundary.
   evaluate(d, 0.0, omega, mats, false);
   double plain = 0;
-  for (std::size_t i = 0; i < d.p.owned; ++i) plain = std::max(plain, d.p.strain_rate[i].norm() / omega);
+  for (std::size_t i = 0; i < d.p.owned; ++i) plain = std::max(plain, d.p.strain_rate(i).norm() / omega);
   std::printf("plain: |epsdot|/omega %.2g\n", plain);
   EXPECT_GT(plain, 0.05);
 }

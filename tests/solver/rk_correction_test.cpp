@@ -263,7 +263,7 @@ TEST(RkCorrection, IllConditionedFallsBackToPlainKernel) {
 // The solver computes each particle's coefficients in the rates' pass, just before its
 // corrected velocity gradient (kernel_correction_and_rates). That must give the bits of the
 // correction's pass followed by the rates' pass: the coefficients, the fallback flags and
-// count, L, drho/dt, strain rate and spin, compared byte for byte, at the default condition
+// count, L and drho/dt, compared byte for byte, at the default condition
 // limit and at one low enough that part of the particles (the boundary's) fall back.
 template <class T>
 bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
@@ -284,8 +284,6 @@ void rates_pass_gives_the_two_passes_bits() {
     velocity_gradient_and_continuity(c.p, CorrectedKernel<Dim>{c.nl, apart});
     const auto L = c.p.L;
     const auto drho = c.p.drho;
-    const auto strain_rate = c.p.strain_rate;
-    const auto spin = c.p.spin;
     for (auto& Li : c.p.L) Li.setConstant(7.0);  // what the pass must overwrite
     for (auto& d : c.p.drho) d = 7.0;
     kernel_correction_and_rates(c.p, c.nl, limit, joined);
@@ -297,8 +295,6 @@ void rates_pass_gives_the_two_passes_bits() {
     EXPECT_EQ(apart.fallbacks, joined.fallbacks) << limit;
     EXPECT_TRUE(same_bytes(L, c.p.L)) << limit;
     EXPECT_TRUE(same_bytes(drho, c.p.drho)) << limit;
-    EXPECT_TRUE(same_bytes(strain_rate, c.p.strain_rate)) << limit;
-    EXPECT_TRUE(same_bytes(spin, c.p.spin)) << limit;
     if (limit < 1e8) {  // the fallback's branch is taken, by some particles only
       EXPECT_GT(joined.fallbacks, 0u);
       EXPECT_LT(joined.fallbacks, c.p.owned);

@@ -94,8 +94,6 @@ Particles<Dim> particles_from(const std::vector<BodyParticles>& bodies,
   p.de.assign(n, 0.0);
   p.S.assign(n, Mat3::Zero());
   p.dS.assign(n, Mat3::Zero());
-  p.strain_rate.assign(n, Mat3::Zero());
-  p.spin.assign(n, Mat3::Zero());
   p.L.assign(n, Particles<Dim>::Mat::Zero());
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const BodyParticles& b = bodies[k];

@@ -20,9 +20,10 @@ class ViscosityModule final : public Effect<Dim> {
   std::string name() const override { return "viscosity"; }
   void add_stages(StagePlan<Dim>& plan) override {
     const bool energy = s_.config.effects.energy.has_value();
-    // Pi_ij reads x, v, h, c and rho of j; the switch, the strain rate and spin of j.
+    // Pi_ij reads x, v, h, c and rho of j; the switch, the velocity gradient of j (its strain
+    // rate and spin).
     std::vector<std::string> reads{"x", "v", "h", "c", "rho", "m"};
-    if (params_.compression_switch) reads.insert(reads.end(), {"strain_rate", "spin"});
+    if (params_.compression_switch) reads.push_back("L");
     plan.pair.viscosity = &params_;
     plan.pair.viscous_heating = &heating_;
     plan.pair.viscous_heating_to_energy = energy;
