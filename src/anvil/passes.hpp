@@ -20,16 +20,30 @@
 
 namespace anvil {
 
-// velocity_gradient.cpp, one pair loop: L (corrected: eq (20)), strain rate (L + L^T)/2,
-// spin (L - L^T)/2, and eq (1) (corrected: eq (19)), drho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij.
+// boundary_detection.cpp (boundary_particle.hpp), eq (25): colour sum over the plain kernel;
+// with contact on, a neighbour that penetrated a target (penetration, null without contact)
+// marks i too. In a pass of its own (detect_boundary), or carried by the rates' pass.
+struct BoundaryFields {
+  std::vector<double>& colour_ratio;
+  std::vector<char>& is_boundary;
+};
+struct BoundaryPart {
+  double threshold;
+  BoundaryFields out;
+  const std::vector<double>* penetration;
+};
+
+// velocity_gradient.cpp, one pair loop: L (corrected: eq (20)) and eq (1) (corrected:
+// eq (19)), drho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij; with `boundary`, each particle's
+// boundary detection in the same pass, the bits of detect_boundary().
 template <int Dim, class K>
-void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel);
+void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel, const BoundaryPart* boundary = nullptr);
 // The same with the corrected kernel, each particle's correction coefficients (eqs (5)-(8),
 // into rk) computed in the same pass just before its rates: the result of
 // compute_kernel_correction() and then the pass above, bit for bit.
 template <int Dim>
 void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl, double max_condition,
-                                 CorrectionCoefficients<Dim>& rk);
+                                 CorrectionCoefficients<Dim>& rk, const BoundaryPart* boundary = nullptr);
 
 // pressure.cpp: p and the bulk sound speed from each body's equation of state.
 template <int Dim>
@@ -85,15 +99,8 @@ struct StepStart {
 template <int Dim>
 void energy_equation_consistent(Particles<Dim>& p, const StepStart<Dim>& start);
 
-// boundary_detection.cpp, eq (25): colour sum over the plain kernel; with contact on, a
-// neighbour that penetrated a target (penetration, null without contact) marks i too.
-struct BoundaryFields {
-  std::vector<double>& colour_ratio;
-  std::vector<char>& is_boundary;
-};
 template <int Dim>
-void detect_boundary(Particles<Dim>& p, const NeighbourList<Dim>& nl, double threshold,
-                     BoundaryFields out, const std::vector<double>* penetration);
+void detect_boundary(Particles<Dim>& p, const NeighbourList<Dim>& nl, const BoundaryPart& part);
 
 // penalty_contact.cpp, eqs (22)-(27), with optional regularised Coulomb friction. The
 // outcome is of all ranks' particles (a distributed run's ranks all call it), its sums exact

@@ -319,20 +319,29 @@ class SphSolver final : public Solver {
       }
       nl_.evaluate_kernel(p_.x, p_.h, cfg_.effects.kernel);
     });
-    // Eqs (19)-(20): continuity and velocity gradient, one pair loop; with the correction,
-    // each particle's coefficients (eqs (5)-(8)) first, in the same pass.
+    // Eqs (19)-(20): continuity and velocity gradient, one pair loop; the parts the modules
+    // joined to it (the correction's coefficients, eqs (5)-(8), the boundary detection,
+    // eq (25)) run for each particle just before its rates, in the same pass, named `rates`.
     StageInfo gradient{"velocity_gradient_continuity", {}, Place::rates, true, {"x", "v", "m", "rho"}};
-    if (plan.rates_correction) {
-      gradient.name = "corrected_rates";
-      gradient.parts = {"kernel_correction", "velocity_gradient_continuity"};
+    if (!plan.rates_parts.empty()) {
+      gradient.name = "rates";
+      gradient.parts = plan.rates_parts;
+      gradient.parts.push_back("velocity_gradient_continuity");
       for (const auto& field : plan.rates_reads)
         if (std::find(gradient.neighbour_reads.begin(), gradient.neighbour_reads.end(), field) ==
             gradient.neighbour_reads.end())
           gradient.neighbour_reads.push_back(field);
+    }
+    const std::optional<BoundaryPart> boundary = plan.rates_boundary;
+    if (plan.rates_correction) {
       const double limit = *plan.rates_correction;
-      add(gradient, [this, limit] { kernel_correction_and_rates(p_, nl_, limit, rk_); });
+      add(gradient, [this, limit, boundary] {
+        kernel_correction_and_rates(p_, nl_, limit, rk_, boundary ? &*boundary : nullptr);
+      });
     } else {
-      add(gradient, [this] { velocity_gradient_and_continuity(p_, PlainKernel<Dim>{nl_}); });
+      add(gradient, [this, boundary] {
+        velocity_gradient_and_continuity(p_, PlainKernel<Dim>{nl_}, boundary ? &*boundary : nullptr);
+      });
     }
     add({"stress_rate", {}, Place::rates, true, {}}, [this] { stress_rate(p_, cfg_.materials); });
     // At start (dt = 0) this only records the step's start values for the energy equation.

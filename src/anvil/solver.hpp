@@ -54,8 +54,8 @@ struct FieldView {
 enum class Place {
   drift,              // v to the half step, x to the end
   neighbours,         // the neighbour list and kernel values at x^{n+1}
-  kernel,             // boundary detection
-  rates,              // kernel correction with velocity gradient and continuity, stress rate
+  rates,              // velocity gradient and continuity (with the kernel correction and the
+                      // boundary detection in the same pass), stress rate
   advance,            // rho, S (and a predicted e) to the end
   constitutive,       // return map, heating
   pressure,           // equation of state
@@ -89,9 +89,9 @@ class Solver {
   virtual double dt() const = 0;  // the step the next step() will take
   virtual std::int64_t steps() const = 0;
   virtual std::size_t particle_count() const = 0;
-  // The stages the step runs, in order ("kick_drift", "neighbours", "corrected_rates", ...),
-  // each with the parts it runs (one, or several for a fused pass: "corrected_rates" runs
-  // kernel_correction and velocity_gradient_continuity, "pair_forces" momentum,
+  // The stages the step runs, in order ("kick_drift", "neighbours", "rates", ...), each with
+  // the parts it runs (one, or several for a fused pass: "rates" runs kernel_correction,
+  // boundary_detection and velocity_gradient_continuity, "pair_forces" momentum,
   // artificial_viscosity, energy_equation) and the fields it reads from neighbours.
   virtual std::vector<StageInfo> stages() const = 0;
   // The position in stages() of the stage that runs `part` (a stage's name or one of its

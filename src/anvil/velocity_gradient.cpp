@@ -1,3 +1,4 @@
+#include "anvil/boundary_particle.hpp"
 #include "anvil/isa.hpp"
 #include "anvil/lanes.hpp"
 #include "anvil/passes.hpp"
@@ -60,39 +61,44 @@ std::vector<double> volumes(const Particles<Dim>& p) {  // V_j once per particle
 }  // namespace
 
 template <int Dim, class K>
-void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel) {
+void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel, const BoundaryPart* boundary) {
   const std::vector<double> volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
+    if (boundary) boundary_detail::detect_particle(p, kernel.nl, volume.data(), *boundary, i);
     rates_of_particle(p, kernel.nl, volume.data(), kernel.row(i), i);
   });
 }
 
 // Each particle's correction coefficients (rk_particle.hpp), then at once its rates with them:
 // i's neighbours are read from the caches the second time. The same bits as the two passes
-// one after the other (the rates of i read only i's coefficients).
+// one after the other (the rates of i read only i's coefficients). The boundary detection,
+// when carried, reads nothing the pass writes.
 template <int Dim>
 void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl, double max_condition,
-                                 CorrectionCoefficients<Dim>& rk) {
+                                 CorrectionCoefficients<Dim>& rk, const BoundaryPart* boundary) {
   rk_detail::prepare(rk, p.owned);
   const std::vector<double> volume = volumes(p);
   const CorrectedKernel<Dim> kernel{nl, rk};
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     rk_detail::correct_particle(i, p, nl, volume.data(), max_condition, rk);
+    if (boundary) boundary_detail::detect_particle(p, nl, volume.data(), *boundary, i);
     rates_of_particle(p, nl, volume.data(), kernel.row(i), i);
   });
   rk_detail::count_fallbacks(rk);
 }
 
-template void velocity_gradient_and_continuity<2, PlainKernel<2>>(Particles<2>&, const PlainKernel<2>&);
-template void velocity_gradient_and_continuity<3, PlainKernel<3>>(Particles<3>&, const PlainKernel<3>&);
-template void velocity_gradient_and_continuity<2, CorrectedKernel<2>>(Particles<2>&,
-                                                                      const CorrectedKernel<2>&);
-template void velocity_gradient_and_continuity<3, CorrectedKernel<3>>(Particles<3>&,
-                                                                      const CorrectedKernel<3>&);
+template void velocity_gradient_and_continuity<2, PlainKernel<2>>(Particles<2>&, const PlainKernel<2>&,
+                                                                      const BoundaryPart*);
+template void velocity_gradient_and_continuity<3, PlainKernel<3>>(Particles<3>&, const PlainKernel<3>&,
+                                                                      const BoundaryPart*);
+template void velocity_gradient_and_continuity<2, CorrectedKernel<2>>(Particles<2>&, const CorrectedKernel<2>&,
+                                                                      const BoundaryPart*);
+template void velocity_gradient_and_continuity<3, CorrectedKernel<3>>(Particles<3>&, const CorrectedKernel<3>&,
+                                                                      const BoundaryPart*);
 
 template void kernel_correction_and_rates<2>(Particles<2>&, const NeighbourList<2>&, double,
-                                             CorrectionCoefficients<2>&);
+                                             CorrectionCoefficients<2>&, const BoundaryPart*);
 template void kernel_correction_and_rates<3>(Particles<3>&, const NeighbourList<3>&, double,
-                                             CorrectionCoefficients<3>&);
+                                             CorrectionCoefficients<3>&, const BoundaryPart*);
 
 }  // namespace anvil

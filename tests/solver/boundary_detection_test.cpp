@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
+#include <random>
+#include <vector>
 
 namespace anvil {
 namespace {
@@ -20,7 +23,7 @@ void outer_layer_only(double threshold) {
   NeighbourList<Dim> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
-  detect_boundary(p, nl, threshold, test::boundary_fields(p), test::find<double>(p, "penetration"));
+  detect_boundary(p, nl, BoundaryPart{threshold, test::boundary_fields(p), test::find<double>(p, "penetration")});
   double inner_min = 2.0, outer_max = 0.0;
   for (std::size_t i = 0; i < p.owned; ++i) {
     bool outer = false;
@@ -60,7 +63,7 @@ TEST(BoundaryDetection, SeparatesTouchingBodies) {
   NeighbourList<2> nl;
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
-  detect_boundary(p, nl, 0.85, test::boundary_fields(p), test::find<double>(p, "penetration"));
+  detect_boundary(p, nl, BoundaryPart{0.85, test::boundary_fields(p), test::find<double>(p, "penetration")});
   for (std::size_t i = 0; i < p.owned; ++i) {
     const double x = p.x[i].x(), y = p.x[i].y();
     const bool interface = std::abs(x - 10e-3) < dx;
@@ -83,7 +86,7 @@ TEST(BoundaryDetection, FlagsTheNeighboursOfAParticleInContact) {
   nl.build(p.x, p.h, p.owned, 2.0);
   nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
   const auto count = [&] {
-    detect_boundary(p, nl, 0.85, test::boundary_fields(p), test::find<double>(p, "penetration"));
+    detect_boundary(p, nl, BoundaryPart{0.85, test::boundary_fields(p), test::find<double>(p, "penetration")});
     return std::count(test::is_boundary(p).begin(), test::is_boundary(p).end(), char(1));
   };
   const auto outer_layer = count();
@@ -111,6 +114,73 @@ TEST(BoundaryDetection, FlagsTheNeighboursOfAParticleInContact) {
   }
   EXPECT_GT(interior_flagged, 0);
 }
+
+// The solver runs the detection inside the rates' pass over the pairs, each particle's just
+// before its velocity gradient (plain kernel, or corrected with the coefficients computed in
+// the same pass). Either must give the colour ratios and flags of the pass of its own byte for
+// byte, and leave the rates as they are without it: two bodies (a face between them),
+// jittered, some particles penetrating a target.
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+template <int Dim>
+void rates_pass_carries_the_detection() {
+  const double dx = 1e-3;
+  const Vec3 hi = Dim == 2 ? Vec3(10e-3, 6e-3, 0) : Vec3(6e-3, 5e-3, 4e-3);
+  BodyParticles a = test::box_body(Dim, Vec3::Zero(), hi, dx);
+  const BodyParticles b = test::box_body(Dim, Vec3(hi.x(), 0, 0), Vec3(2 * hi.x(), hi.y(), hi.z()), dx);
+  const std::size_t na = a.positions.size();
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  a.volumes.insert(a.volumes.end(), b.volumes.begin(), b.volumes.end());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& x : a.positions)
+    for (int d = 0; d < Dim; ++d) x[d] += 0.15 * dx * u(rng);
+  auto p = test::particles_from<Dim>(a, 7850.0);
+  for (std::size_t i = na; i < p.owned; ++i) p.body[i] = 1;
+  for (std::size_t i = 0; i < p.owned; ++i) {
+    p.rho[i] *= 1.0 + 0.02 * u(rng);
+    for (int d = 0; d < Dim; ++d) p.v[i][d] = 10.0 * u(rng);
+  }
+  test::colour_ratio(p).assign(p.owned, 0.0);
+  test::is_boundary(p).assign(p.owned, 0);
+  test::penetration(p).assign(p.owned, 0.0);
+  for (std::size_t i = 0; i < p.owned; i += 17) test::penetration(p)[i] = 1e-7;
+  NeighbourList<Dim> nl;
+  nl.build(p.x, p.h, p.owned, 2.0);
+  nl.evaluate_kernel(p.x, p.h, KernelType::cubic_spline);
+  const BoundaryPart part{0.85, test::boundary_fields(p), test::find<double>(p, "penetration")};
+  detect_boundary(p, nl, part);
+  const auto ratio = test::colour_ratio(p);
+  const auto flag = test::is_boundary(p);
+  ASSERT_GT(std::count(flag.begin(), flag.end(), char(1)), 0);
+  const auto forget = [&] {
+    test::colour_ratio(p).assign(p.owned, 0.0);
+    test::is_boundary(p).assign(p.owned, 0);
+  };
+
+  velocity_gradient_and_continuity(p, PlainKernel<Dim>{nl});
+  const auto L_plain = p.L;
+  forget();
+  velocity_gradient_and_continuity(p, PlainKernel<Dim>{nl}, &part);
+  EXPECT_TRUE(same_bytes(ratio, test::colour_ratio(p)));
+  EXPECT_TRUE(same_bytes(flag, test::is_boundary(p)));
+  EXPECT_TRUE(same_bytes(L_plain, p.L));
+
+  CorrectionCoefficients<Dim> rk;
+  kernel_correction_and_rates(p, nl, 1e8, rk);
+  const auto L_corrected = p.L;
+  forget();
+  kernel_correction_and_rates(p, nl, 1e8, rk, &part);
+  EXPECT_TRUE(same_bytes(ratio, test::colour_ratio(p)));
+  EXPECT_TRUE(same_bytes(flag, test::is_boundary(p)));
+  EXPECT_TRUE(same_bytes(L_corrected, p.L));
+}
+
+TEST(BoundaryDetection, TheRatesPassCarriesItBitForBit2D) { rates_pass_carries_the_detection<2>(); }
+TEST(BoundaryDetection, TheRatesPassCarriesItBitForBit3D) { rates_pass_carries_the_detection<3>(); }
 
 }  // namespace
 }  // namespace anvil

@@ -65,11 +65,14 @@ TEST(SolverStages, EffectsAddTheirStagesInOrder) {
   };
   EXPECT_LT(pos("kick_drift"), pos("neighbours"));
   EXPECT_LT(pos("neighbours"), pos("kernel_correction"));
-  // The correction's coefficients are computed in the rates' pass, each particle's just
-  // before its corrected velocity gradient; the boundary detection does not read them.
+  // The correction's coefficients and the boundary detection run in the rates' pass, each
+  // particle's just before its velocity gradient.
   EXPECT_EQ(pos("kernel_correction"), pos("velocity_gradient_continuity"));
-  EXPECT_EQ(stages[static_cast<std::size_t>(pos("kernel_correction"))].name, "corrected_rates");
-  EXPECT_LT(pos("boundary_detection"), pos("kernel_correction"));
+  EXPECT_EQ(pos("boundary_detection"), pos("velocity_gradient_continuity"));
+  const StageInfo& rates = stages[static_cast<std::size_t>(pos("velocity_gradient_continuity"))];
+  EXPECT_EQ(rates.name, "rates");
+  EXPECT_EQ(rates.parts,
+            (std::vector<std::string>{"kernel_correction", "boundary_detection", "velocity_gradient_continuity"}));
   EXPECT_LT(pos("velocity_gradient_continuity"), pos("stress_rate"));
   EXPECT_LT(pos("boundary_detection"), pos("penalty_contact"));
   EXPECT_LT(pos("momentum"), pos("artificial_stress"));

@@ -28,9 +28,9 @@ class BoundaryModule final : public Effect<Dim> {
   void add_stages(StagePlan<Dim>& plan) override {
     std::vector<std::string> reads{"m", "rho", "body"};
     if (penetration_) reads.push_back("penetration");
-    plan.add({"boundary_detection", {}, Place::kernel, true, reads}, [this] {
-      detect_boundary(s_.p, s_.nl, s_.config.effects.boundary->threshold, fields_, penetration_);
-    });
+    // In the rates' pass over the pairs (stage `rates`), each particle's before its rates.
+    plan.rates_boundary.emplace(BoundaryPart{s_.config.effects.boundary->threshold, fields_, penetration_});
+    plan.join_rates_pass("boundary_detection", reads);
   }
 
  private:

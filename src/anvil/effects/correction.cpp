@@ -1,9 +1,8 @@
 // The kernel correction, eqs (5)-(8) (rk_correction.hpp): its coefficients give the corrected
 // velocity gradient and continuity of eqs (19)-(20) (and, with momentum: consistent, the
 // force). The coefficients are the solver's; this module has them computed in the core rate
-// stage's pass, each particle's just before its rates (stage corrected_rates, parts
-// kernel_correction and velocity_gradient_continuity), and publishes where the correction
-// fell back to the plain kernel.
+// stage's pass, each particle's just before its rates (stage `rates`, part
+// kernel_correction), and publishes where the correction fell back to the plain kernel.
 
 #include "anvil/effects/effect.hpp"
 #include "anvil/output/checkpoint_file.hpp"
@@ -25,7 +24,8 @@ class CorrectionModule final : public Effect<Dim> {
     });
   }
   void add_stages(StagePlan<Dim>& plan) override {
-    plan.join_rates_pass(s_.config.effects.correction->max_condition, {"x", "m", "rho", "h"});
+    plan.rates_correction = s_.config.effects.correction->max_condition;
+    plan.join_rates_pass("kernel_correction", {"x", "m", "rho", "h"});
   }
   std::vector<std::pair<std::string, std::size_t>> memory() const override {
     return {{"kernel correction", s_.rk.bytes()}};

@@ -77,10 +77,13 @@ struct StagePlan {
   PlainPairTerms<Dim> pair;                  // the pass's terms (the solver turns the force on)
   std::vector<std::string> pair_parts;       // the parts the modules added to it, in order
   std::vector<std::string> pair_reads;       // the fields they read from neighbours
-  // With the kernel correction: its condition limit and the fields it reads from neighbours.
-  // Each particle's coefficients are computed in the rates' pass over the pairs, just before
-  // its corrected velocity gradient (velocity_gradient.cpp), not in a pass of their own.
+  // The parts the modules add to the rates' pass over the pairs (velocity_gradient.cpp), each
+  // particle's run just before its velocity gradient, not in passes of their own: the kernel
+  // correction's coefficients (its condition limit) and the boundary detection; their names,
+  // in order, and the fields they read from neighbours.
   std::optional<double> rates_correction;
+  std::optional<BoundaryPart> rates_boundary;
+  std::vector<std::string> rates_parts;
   std::vector<std::string> rates_reads;
   const StepStart<Dim>* step_start = nullptr;  // the energy equation's start values
   const std::vector<typename Particles<Dim>::Vec>* drift_velocity = nullptr;  // XSPH's
@@ -89,9 +92,9 @@ struct StagePlan {
     if (info.parts.empty()) info.parts = {info.name};
     stages.push_back({std::move(info), std::move(run), 0.0});
   }
-  void join_rates_pass(double max_condition, const std::vector<std::string>& reads) {
-    rates_correction = max_condition;
-    rates_reads = reads;
+  void join_rates_pass(std::string part, const std::vector<std::string>& reads) {
+    rates_parts.push_back(std::move(part));
+    rates_reads.insert(rates_reads.end(), reads.begin(), reads.end());
   }
   void join_pair_pass(std::string part, const std::vector<std::string>& reads) {
     pair_parts.push_back(std::move(part));
