@@ -3,9 +3,12 @@
 // 2-D one (h = 1.5 spacing, about 28), stored in cell order as the solver keeps it. "build"
 // is the cell search for the candidates (skin 0.2 h), "refresh" the per-step pass that keeps
 // the candidates within support and evaluates W and dW/dr for them (the solver's
-// "neighbours" stage between builds), "density" sum_j m_j W(r_ij) with the kernel evaluated in
-// the loop, "density_stored" the same reading the stored W_ij. tools/bench runs it.
+// "neighbours" stage between builds), "density" sum_j m_j W(r_ij) and sum_j m_j F_ij with the
+// kernel evaluated in the loop, "density_stored" the same reading the stored W_ij and F_ij.
+// tools/bench runs it.
+#include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/neighbour_search.hpp"
 
 #include <benchmark/benchmark.h>
@@ -74,21 +77,41 @@ void BM_Refresh(benchmark::State& state) {
   state.counters["neighbours"] = double(c.nl.pair_count()) / double(c.x.size());
 }
 
+// The two ways a pass can have a pair's W and dW/dr / r: evaluated from the positions in the
+// pass (what storing only the neighbour indices would ask of every pass: a square root, a
+// division and the kernel's polynomial per pair) or read from the refresh's arrays. Both in
+// four lanes as the solver's passes run (lanes.hpp, for_each_particle).
 template <int Dim>
 void BM_Density(benchmark::State& state) {
+  using namespace anvil::lanes;
+  using Kernel = anvil::CubicSplineKernel<Dim>;
   Cloud<Dim> c(static_cast<std::size_t>(state.range(0)));
   const auto& nl = c.nl;
+  const double* xs = c.x.data()->data();
   for (auto _ : state) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-      double sum = c.m[i] * anvil::CubicSplineKernel<Dim>::value(0.0, c.h[i]);
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::size_t j = nl.j[k];
-        sum += c.m[j] * anvil::CubicSplineKernel<Dim>::value((c.x[i] - c.x[j]).norm(),
-                                                             0.5 * (c.h[i] + c.h[j]));
+    anvil::for_each_particle(c.x.size(), [&](std::size_t i) ANVIL_INLINE {
+      D4 sum = zero(), grad = zero();
+      const double inv_h = 1.0 / c.h[i];  // one h for all, as the refresh's common case
+      double scale = Kernel::sigma * inv_h;
+      for (int d = 1; d < Dim; ++d) scale *= inv_h;
+      const std::size_t end = nl.end(i);
+      for (std::size_t k = nl.begin(i); k < end; k += width) {
+        const Block b = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+        const auto xj = gather_rows<Dim>(xs, b.j, Dim);
+        D4 r2 = zero();
+        for (int d = 0; d < Dim; ++d) {
+          const D4 dx = c.x[i][d] - xj[d];
+          r2 = d == 0 ? dx * dx : r2 + dx * dx;
+        }
+        const D4 r = anvil::lanes::sqrt(r2);
+        const D4 q = r * inv_h;
+        const D4 inv_r = select(r > 0.0, 1.0 / r, zero());
+        const D4 mj = where(b.valid, gather(c.m.data(), b.j));
+        sum += mj * (scale * Kernel::shape(q));
+        grad += mj * (scale * inv_h * Kernel::shape_derivative(q) * inv_r);
       }
-      c.rho[i] = sum;
-    }
+      c.rho[i] = c.m[i] * nl.w_self[i] + fold(sum) + 1e-300 * fold(grad);
+    });
     benchmark::DoNotOptimize(c.rho.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(nl.pair_count()));
@@ -97,15 +120,21 @@ void BM_Density(benchmark::State& state) {
 
 template <int Dim>
 void BM_DensityStored(benchmark::State& state) {
+  using namespace anvil::lanes;
   Cloud<Dim> c(static_cast<std::size_t>(state.range(0)));
   const auto& nl = c.nl;
   for (auto _ : state) {
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-      double sum = c.m[i] * nl.w_self[i];
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) sum += c.m[nl.j[k]] * nl.w[k];
-      c.rho[i] = sum;
-    }
+    anvil::for_each_particle(c.x.size(), [&](std::size_t i) ANVIL_INLINE {
+      D4 sum = zero(), grad = zero();
+      const std::size_t end = nl.end(i);
+      for (std::size_t k = nl.begin(i); k < end; k += width) {
+        const Block b = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+        const D4 mj = where(b.valid, gather(c.m.data(), b.j));
+        sum += mj * load(&nl.w[k], end - k);
+        grad += mj * load(&nl.f[k], end - k);
+      }
+      c.rho[i] = c.m[i] * nl.w_self[i] + fold(sum) + 1e-300 * fold(grad);
+    });
     benchmark::DoNotOptimize(c.rho.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(nl.pair_count()));
