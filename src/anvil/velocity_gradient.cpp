@@ -11,8 +11,8 @@ namespace anvil {
 // One pair loop for the two rates that read the same data (v_j - v_i and the kernel gradient):
 //   L_i^ab     = sum_j V_j (v_j^a - v_i^a) dW_ij/dx_i^b   (method.md section 1; corrected: eq (20)),
 //   drho_i/dt  = sum_j m_j (v_i - v_j) . grad W_ij        (eq (1); corrected: eq (19)),
-// the corrected gradient evaluated once per pair for both. In 2-D the 3x3 strain rate and spin
-// have no out-of-plane components (plane strain).
+// the corrected gradient evaluated once per pair for both. The strain rate and the spin are
+// L's parts (Particles::strain_rate, spin).
 namespace {
 
 // Particle i's rates from the kernel as i sees it (K::Row) and V_j = volume[j].
