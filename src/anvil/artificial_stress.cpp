@@ -1,3 +1,5 @@
+#include "anvil/isa.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -31,16 +33,16 @@ void artificial_stress(Particles<Dim>& p, const NeighbourList<Dim>& nl,
     R[i] = eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
     w_ref[i] = kernel_value(kernel, Dim, p.spacing[i], p.h[i]);
   }
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {  // compiled per instruction set
     Vec acc = Vec::Zero();
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      const double f = std::pow(nl.w[k] / (0.5 * (w_ref[i] + w_ref[j])), params.exponent);
-      acc += p.m[j] * f * (R[i] + R[j]) * (nl.f[k] * (p.x[i] - p.x[j]));
+    const auto pairs = pairs_of(nl, i);
+    for (std::size_t k = 0; k < pairs.n; ++k) {
+      const std::size_t j = pairs.j[k];
+      const double f = std::pow(pairs.w[k] / (0.5 * (w_ref[i] + w_ref[j])), params.exponent);
+      acc += p.m[j] * f * (R[i] + R[j]) * (pairs.f[k] * (p.x[i] - p.x[j]));
     }
     p.a[i] += acc;
-  }
+  });
 }
 
 template void artificial_stress<2>(Particles<2>&, const NeighbourList<2>&, const ArtificialStress&,

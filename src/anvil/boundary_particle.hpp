@@ -32,7 +32,8 @@ namespace anvil::boundary_detail {
 
 // Particle i's colour ratio and flag, from V_j = volume[j].
 template <int Dim>
-ANVIL_LANE void detect_particle(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const double* volume,
+ANVIL_LANE void detect_particle(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
+                                const typename NeighbourList<Dim>::Pairs& pairs, const double* volume,
                                 const BoundaryPart& part, std::size_t i) {
   using namespace lanes;
   const double* penetration = part.penetration ? part.penetration->data() : nullptr;
@@ -40,13 +41,13 @@ ANVIL_LANE void detect_particle(const Particles<Dim>& p, const NeighbourList<Dim
   D4 cs = zero();
   cs[0] = volume[i] * nl.w_self[i];
   M4 next_to_contact = M4{};
-  const std::size_t end = nl.end(i);
-  for (std::size_t k = nl.begin(i); k < end; k += width) {
-    const Block b = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+  const std::size_t end = pairs.n;
+  for (std::size_t k = 0; k < end; k += width) {
+    const Block b = block(pairs.j + k, end - k, static_cast<std::uint32_t>(i));
     D4 body_j;
     for (int l = 0; l < width; ++l) body_j[l] = static_cast<double>(p.body[b.j[l]]);
     const M4 same = b.valid & (body_j == own);
-    const D4 w = load(&nl.w[k], end - k);
+    const D4 w = load(pairs.w + k, end - k);
     cs += where(same, gather(volume, b.j) * w);
     if (penetration) next_to_contact |= same & (w > 0.0) & (gather(penetration, b.j) > 0.0);
   }

@@ -120,6 +120,10 @@ struct SimulationConfig {
   std::vector<Target> targets;
   Effects effects;
   TimeControl time;
+  // Whether the neighbour list stores each pair's W and dW/dr (the default, faster) or the
+  // passes evaluate them from the positions (--low-memory: a sixth of the pair slots' bytes).
+  // The results are the same bit for bit (neighbour_search.hpp, pair_kernel.hpp).
+  bool store_pairs = true;
 };
 
 }  // namespace anvil

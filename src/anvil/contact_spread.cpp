@@ -1,3 +1,4 @@
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 
 #include "anvil/kernels.hpp"
@@ -46,15 +47,16 @@ void surface_shares(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const
     Vec s = Vec::Zero();
     if (need[k]) {
       const double Vk = p.m[k] / p.rho[k];
-      for (std::size_t e = nl.begin(k); e < nl.end(k); ++e) {
-        const std::size_t j = nl.j[e];
+      const auto pairs = pairs_of(nl, k);
+      for (std::size_t e = 0; e < pairs.n; ++e) {
+        const std::size_t j = pairs.j[e];
         const Vec xkj = p.x[k] - p.x[j];
         if (rk) {
-          const Vec gkj = rk->gradient(k, nl.w[e], nl.f[e], xkj);
-          const Vec gjk = rk->gradient(j, nl.w[e], nl.f[e], (-xkj).eval());
+          const Vec gkj = rk->gradient(k, pairs.w[e], pairs.f[e], xkj);
+          const Vec gjk = rk->gradient(j, pairs.w[e], pairs.f[e], (-xkj).eval());
           s += (p.m[j] / p.rho[j]) * (gkj - gjk);
         } else {
-          s += p.m[j] * (1.0 / (p.rho[k] * p.rho[k]) + 1.0 / (p.rho[j] * p.rho[j])) * nl.f[e] * xkj;
+          s += p.m[j] * (1.0 / (p.rho[k] * p.rho[k]) + 1.0 / (p.rho[j] * p.rho[j])) * pairs.f[e] * xkj;
         }
       }
       s *= rk ? Vk : p.m[k];
@@ -94,14 +96,21 @@ std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& n
   // The ghosts' contact forces, just computed by their owners.
   exchange({"contact_force"});
   // A particle needs its share when it or a neighbour is in contact (the lists are symmetric:
-  // the same as marking every contact particle's neighbours).
+  // the same as marking every contact particle's neighbours). The neighbours are among the
+  // candidates, and most particles have none in contact: only theirs are looked at.
   need.assign(n, 0);
   std::fill(total.begin(), total.end(), 0.0);
   spread.resize(n);
   bool any = false;
   for (std::size_t k = 0; k < n; ++k) {
     bool near = force[k].squaredNorm() != 0.0;
-    for (std::size_t e = nl.begin(k); e < nl.end(k) && !near; ++e) near = force[nl.j[e]].squaredNorm() != 0.0;
+    bool candidate_near = false;
+    for (std::size_t c = nl.offset[k]; c < nl.offset[k + 1] && !near && !candidate_near; ++c)
+      candidate_near = force[nl.candidate[c]].squaredNorm() != 0.0;
+    if (candidate_near) {
+      const auto pairs = pairs_of(nl, k);
+      for (std::size_t e = 0; e < pairs.n && !near; ++e) near = force[pairs.j[e]].squaredNorm() != 0.0;
+    }
     need[k] = near ? 1 : 0;
     any = any || force[k].squaredNorm() != 0.0;
   }
@@ -118,8 +127,9 @@ std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& n
     const Vec ni = force[i] / f;
     double d = spread_weight<Dim>(ni, share[i], Vec::Zero().eval(), p.h[i]);
     double positive = std::max(d, 0.0);
-    for (std::size_t e = nl.begin(i); e < nl.end(i); ++e) {
-      const std::size_t k = nl.j[e];
+    const auto pairs = pairs_of(nl, i);
+    for (std::size_t e = 0; e < pairs.n; ++e) {
+      const std::size_t k = pairs.j[e];
       const double w = spread_weight<Dim>(ni, share[k], (p.x[k] - p.x[i]).eval(), p.h[i]);
       d += w;
       positive += std::max(w, 0.0);
@@ -157,8 +167,9 @@ std::size_t spread_contact_forces(Particles<Dim>& p, const NeighbourList<Dim>& n
         g += force[i] * (w / total[i]);
       };
       take(k, Vec::Zero().eval());
-      for (std::size_t e = nl.begin(k); e < nl.end(k); ++e) {
-        const std::size_t i = nl.j[e];
+      const auto pairs = pairs_of(nl, k);
+      for (std::size_t e = 0; e < pairs.n; ++e) {
+        const std::size_t i = pairs.j[e];
         take(i, (p.x[k] - p.x[i]).eval());
       }
     }

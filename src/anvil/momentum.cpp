@@ -1,6 +1,7 @@
 #include "anvil/isa.hpp"
 #include "anvil/lanes.hpp"
 #include "anvil/momentum.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 #include "anvil/viscosity_lanes.hpp"
 
@@ -55,17 +56,18 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
     // Four pairs at a time (lanes.hpp), each component of the sum in its lanes.
     std::array<D4, Dim> acc{};
     typename ViscosityLanes<Dim>::Sums viscous;
-    const std::size_t end = nl.end(i);
-    for (std::size_t k = nl.begin(i); k < end; k += width) {
+    const auto pairs = pairs_of(nl, i);
+    const std::size_t end = pairs.n;
+    for (std::size_t k = 0; k < end; k += width) {
       // j may be a ghost of a distributed run: the halo sends it its coefficients.
-      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+      const Block bl = block(pairs.j + k, end - k, static_cast<std::uint32_t>(i));
       const auto xj = gather_rows<Dim>(xs, bl.j, Dim);
       std::array<D4, Dim> xij, xji;
       for (int d = 0; d < Dim; ++d) {
         xij[d] = p.x[i][d] - xj[d];
         xji[d] = -xij[d];
       }
-      const D4 w = load(&nl.w[k], end - k), f = load(&nl.f[k], end - k);
+      const D4 w = load(pairs.w + k, end - k), f = load(pairs.f + k, end - k);
       const std::array<D4, Dim> gij = kernel_i.gradient(w, f, xij);
       // grad_j Wt_ji from j's coefficients, with W_ji = W_ij and grad_j W_ji = f x_ji.
       const auto bj = gather_rows<Dim>(bs, bl.j, Dim);

@@ -3,6 +3,7 @@
 #include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
 #include "anvil/lanes.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/particles.hpp"
 
 #include <omp.h>
@@ -11,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace anvil {
@@ -28,6 +30,11 @@ auto coords(const Grid& g, const Vec& p) {
     c[d] = std::min(g.all[d] - 1, static_cast<std::size_t>(at)) - g.first[d];
   }
   return c;
+}
+
+template <class T>
+void release(std::vector<T>& a) {
+  std::vector<T>().swap(a);
 }
 
 template <class Grid, std::size_t Dim>
@@ -135,9 +142,11 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   const std::size_t n = x.size();
   support_ = support;
   offset.assign(owned + 1, 0);
-  candidate.clear();
-  count.assign(owned, 0);
-  j.clear();
+  release(candidate);  // the new list is built beside nothing of the old one
+  if (store_pairs) {
+    count.assign(owned, 0);
+    j.clear();
+  }
   if (n == 0) return;
   const Grid g = bin(x, h, support, skin, ordering);
   sorted_x_.resize(n);
@@ -149,8 +158,12 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
 
   // Each thread gathers the pairs of a contiguous block of particles into its own buffer;
   // the blocks are then concatenated in order, so the list is the same for any thread count.
+  // The first block's buffer becomes the list, with room reserved for all (reserved pages
+  // that are never written take no memory), so that the list is never held twice.
   const int threads = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
+  const std::size_t room = candidate_room(g, x, owned);
+  buffers[0].reserve(room);
   std::vector<std::size_t> block_begin(static_cast<std::size_t>(threads) + 1, owned);
   const double* xs = sorted_x_.data()->data();
   for_each_thread(threads, threaded(owned), [&](int thread, int team) ANVIL_INLINE {
@@ -160,6 +173,7 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
     const std::size_t b = owned * t / nt, e = owned * (t + 1) / nt;
     block_begin[t] = b;
     auto& buf = buffers[t];
+    if (t > 0) buf.reserve(room / nt + 64);
     std::vector<std::uint32_t> scratch(256);  // one particle's candidates (3-D)
     std::size_t found = 0;
     for (std::size_t i = b; i < e; ++i) {
@@ -227,21 +241,48 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
     }
   });
   for (std::size_t i = 0; i < owned; ++i) offset[i + 1] += offset[i];
-  candidate.resize(offset[owned]);
-  j.resize(offset[owned]);
-#pragma omp parallel for num_threads(threads) if (threaded(owned))
-  for (int t = 0; t < threads; ++t) {
-    const auto& buf = buffers[static_cast<std::size_t>(t)];
-    if (buf.empty()) continue;
-    std::copy(buf.begin(), buf.end(),
-              candidate.begin() + static_cast<std::ptrdiff_t>(offset[block_begin[static_cast<std::size_t>(t)]]));
+  candidate = std::move(buffers[0]);
+  for (std::size_t t = 1; t < buffers.size(); ++t) {
+    candidate.insert(candidate.end(), buffers[t].begin(), buffers[t].end());
+    release(buffers[t]);
   }
+}
+
+template <int Dim>
+std::size_t NeighbourList<Dim>::candidate_room(const Grid& g, std::span<const Vec> x, std::size_t owned) const {
+  // The particles of the 3^Dim cells around each particle bound its candidates; those within
+  // a sphere of the cell's edge are on average pi / 9 (2-D) or 4 pi / 81 (3-D) of them at a
+  // uniform density. Half as much again for a margin: the list grows as a vector would past it.
+  const double share = Dim == 2 ? std::numbers::pi / 9.0 : 4.0 * std::numbers::pi / 81.0;
+  double scanned = 0;
+  for (std::size_t i = 0; i < owned; ++i) {
+    const auto ci = coords(g, x[i]);
+    std::size_t lo[Dim], hi[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = ci[d] > 0 ? ci[d] - 1 : 0;
+      hi[d] = std::min(ci[d] + 1, g.dims[d] - 1);
+    }
+    std::array<std::size_t, Dim> c{};
+    c[0] = lo[0];
+    // Rows along the first axis are consecutive cells: one difference of cell_start_ each.
+    const auto row = [&] {
+      const std::size_t k = linear(g, c);
+      scanned += static_cast<double>(cell_start_[k + hi[0] - lo[0] + 1] - cell_start_[k]);
+    };
+    if constexpr (Dim == 2) {
+      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1]) row();
+    } else {
+      for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+        for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1]) row();
+    }
+  }
+  return static_cast<std::size_t>(1.5 * share * scanned) + 64;
 }
 
 template <int Dim>
 std::size_t NeighbourList<Dim>::pair_count() const {
   std::size_t total = 0;
-  for (const auto c : count) total += c;
+  for (const auto c : pair_counts()) total += c;
   return total;
 }
 
@@ -254,7 +295,8 @@ std::size_t held(const std::vector<T>& a) {
 
 template <int Dim>
 std::size_t NeighbourList<Dim>::slot_bytes() const {
-  return held(candidate) + held(j) + held(w) + held(f);
+  // The candidates' room past their end is reserved, never written: it takes no memory.
+  return candidate.size() * sizeof(std::uint32_t) + held(j) + held(w) + held(f);
 }
 
 template <int Dim>
@@ -265,67 +307,18 @@ std::size_t NeighbourList<Dim>::other_bytes() const {
 
 namespace {
 
+// Every particle's pairs into its slots (pair_kernel.hpp).
 template <int Dim, class Kernel>
-void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<Dim>::Vec> x,
-                 std::span<const double> h, double support) {
-  using namespace lanes;
+void fill_kernel(NeighbourList<Dim>& nl) {
   const std::size_t owned = nl.offset.size() - 1;
   nl.j.resize(nl.candidate.size());
   nl.w.resize(nl.candidate.size());
   nl.f.resize(nl.candidate.size());
-  nl.w_self.resize(owned);
   nl.count.resize(owned);
-  const double* xs = x.data()->data();
-  // One smoothing length for all (one body, or bodies alike): no h_j to read per pair.
-  const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
-  const bool uniform_h = h.empty() || *h_min == *h_max;
   for_each_particle(owned, [&](std::size_t i) ANVIL_INLINE {
-    nl.w_self[i] = Kernel::value(0.0, h[i]);
-    const double hi = h[i];
-    const double inv_hi = 1.0 / hi;
-    // Four candidates at a time (lanes.hpp). Compaction: each lane is written to the next
-    // free slot, which only advances for a pair within support (the test of a build without
-    // skin), so the kept pairs stay in candidate order and the slot never passes the candidate
-    // being read. W and dW/dr / r take one division by r, and one by h_ij only in a block
-    // where some h_j differs from h_i (most pairs share h, one per body: 0.5 (h_i + h_i) is
-    // h_i exactly, so the division once per particle gives the same bits, as does the
-    // support radius of h_i for all when every particle has the same h).
-    std::size_t slot = nl.offset[i];
-    const std::size_t end = nl.offset[i + 1];
-    for (std::size_t k = nl.offset[i]; k < end; k += width) {
-      const Block b = block(&nl.candidate[k], end - k, static_cast<std::uint32_t>(i));
-      const auto xj = gather_rows<Dim>(xs, b.j, Dim);
-      D4 r2 = zero();
-      for (int d = 0; d < Dim; ++d) {
-        const D4 dx = x[i][d] - xj[d];
-        r2 = d == 0 ? dx * dx : r2 + dx * dx;
-      }
-      const D4 r = lanes::sqrt(r2);
-      D4 inv_h = splat(inv_hi), radius = splat(support * hi);
-      if (!uniform_h) {
-        const D4 hj = gather(h.data(), b.j);
-        const D4 hij = 0.5 * (hi + hj);
-        radius = support * hij;
-        const M4 same_h = hj == hi;
-        if (any(~same_h)) inv_h = select(same_h, inv_h, 1.0 / hij);
-      }
-      const D4 q = r * inv_h;
-      D4 scale = Kernel::sigma * inv_h;
-      for (int d = 1; d < Dim; ++d) scale *= inv_h;
-      // Coincident particles have no direction between them: no gradient.
-      const D4 inv_r = select(r > 0.0, 1.0 / r, zero());
-      const D4 w = scale * Kernel::shape(q);
-      const D4 f = scale * inv_h * Kernel::shape_derivative(q) * inv_r;
-      const M4 keep = b.valid & (r2 < radius * radius);
-      const int lanes_here = static_cast<int>(std::min<std::size_t>(width, end - k));
-      for (int l = 0; l < lanes_here; ++l) {
-        nl.j[slot] = b.j[l];
-        nl.w[slot] = w[l];
-        nl.f[slot] = f[l];
-        slot += static_cast<std::size_t>(keep[l] & 1);
-      }
-    }
-    nl.count[i] = static_cast<std::uint32_t>(slot - nl.offset[i]);
+    const std::size_t first = nl.offset[i];
+    nl.count[i] = static_cast<std::uint32_t>(pair_detail::evaluate_particle<Dim, Kernel>(
+        nl, i, nl.j.data() + first, nl.w.data() + first, nl.f.data() + first));
   });
 }
 
@@ -334,14 +327,36 @@ void fill_kernel(NeighbourList<Dim>& nl, std::span<const typename NeighbourList<
 template <int Dim>
 void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const double> h,
                                          KernelType kernel) {
-  switch (kernel) {
-    case KernelType::cubic_spline:
-      fill_kernel<Dim, CubicSplineKernel<Dim>>(*this, x, h, support_);
-      return;
-    case KernelType::wendland_c2:
-      fill_kernel<Dim, WendlandC2Kernel<Dim>>(*this, x, h, support_);
-      return;
+  const std::size_t owned = offset.size() - 1;
+  // One smoothing length for all (one body, or bodies alike): no h_j to read per pair.
+  const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
+  evaluation_ = {x.data()->data(), h.data(), kernel, support_, h.empty() || *h_min == *h_max};
+  w_self.resize(owned);
+  const bool cubic = kernel == KernelType::cubic_spline;
+  for (std::size_t i = 0; i < owned; ++i)
+    w_self[i] = cubic ? CubicSplineKernel<Dim>::value(0.0, h[i]) : WendlandC2Kernel<Dim>::value(0.0, h[i]);
+  if (!store_pairs) {
+    release(j);
+    release(w);
+    release(f);
+    release(count);
+    return;
   }
+  if (cubic)
+    fill_kernel<Dim, CubicSplineKernel<Dim>>(*this);
+  else
+    fill_kernel<Dim, WendlandC2Kernel<Dim>>(*this);
+}
+
+template <int Dim>
+std::vector<std::uint32_t> NeighbourList<Dim>::pair_counts() const {
+  if (store_pairs) return count;
+  const std::size_t owned = offset.empty() ? 0 : offset.size() - 1;
+  std::vector<std::uint32_t> out(owned);
+  for_each_particle(owned, [&](std::size_t i) ANVIL_INLINE {
+    out[i] = static_cast<std::uint32_t>(pairs_of(*this, i).n);
+  });
+  return out;
 }
 
 double kernel_value(KernelType kernel, int dim, double r, double h) {

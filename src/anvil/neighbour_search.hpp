@@ -17,6 +17,10 @@
 // other passes, e.g. the corrected gradients) are indexed by slot and have pairs() entries,
 // some unused between one particle's last pair and the next one's first.
 //
+// Without store_pairs the list keeps the candidates only, and the passes evaluate each
+// particle's pairs when they come to it, with the same bits (pairs_of, pair_kernel.hpp): a
+// sixth of the memory per slot for one kernel evaluation per pair and pass.
+//
 // The list is a function of the positions and smoothing lengths passed to build(), the
 // ordering (the keys, or without them the particles' order) and the skin, and of nothing
 // else (not of the thread count). A restart that must
@@ -48,11 +52,34 @@ struct NeighbourList {
   std::vector<double> w;                // W_ij
   std::vector<double> f;                // (dW/dr)/r; grad_i W_ij = f * (x_i - x_j)
   std::vector<double> w_self;           // W(0, h_i): the self term of kernel sums
+  // Whether evaluate_kernel() fills count, j, w and f; if not, pairs_of (pair_kernel.hpp)
+  // evaluates a particle's pairs when a pass asks for them.
+  bool store_pairs = true;
 
+  // With store_pairs: particle i's slots. pairs_of() serves either kind of list.
   std::size_t begin(std::size_t i) const { return offset[i]; }
   std::size_t end(std::size_t i) const { return offset[i] + count[i]; }
   std::size_t pairs() const { return j.size(); }  // slots, used or not
   std::size_t pair_count() const;                 // pairs within support
+  std::vector<std::uint32_t> pair_counts() const; // per particle, either kind of list
+
+  // One particle's pairs: n neighbours j[k], with W_ij = w[k] and (dW/dr)/r = f[k].
+  struct Pairs {
+    const std::uint32_t* j;
+    const double* w;
+    const double* f;
+    std::size_t n;
+  };
+  // What the last evaluate_kernel() was given: the pairs are those of these positions and
+  // smoothing lengths (which must stay as they are until the passes have read the pairs).
+  struct Evaluation {
+    const double* x = nullptr;  // Dim per particle
+    const double* h = nullptr;
+    KernelType kernel = KernelType::cubic_spline;
+    double support = 2.0;
+    bool uniform_h = true;  // one h for all: the pair loop reads no h_j
+  };
+  const Evaluation& evaluation() const { return evaluation_; }
   // Bytes held, for the memory figures: the per-slot arrays (candidate, j, w, f) and the
   // rest (per-particle offsets and counts, the cell list's scratch).
   std::size_t slot_bytes() const;
@@ -103,12 +130,15 @@ struct NeighbourList {
   };
   Grid bin(std::span<const Vec> x, std::span<const double> h, double support, double skin,
            const Ordering& ordering);
+  // Room to reserve for the candidates of the first `owned` of x (binned into g).
+  std::size_t candidate_room(const Grid& g, std::span<const Vec> x, std::size_t owned) const;
   // Cell list scratch, kept to avoid reallocating every build.
   std::vector<std::uint32_t> cell_start_, sorted_;
   std::vector<std::size_t> cell_of_;
   std::vector<Vec> sorted_x_;     // positions and smoothing lengths in cell order: the
   std::vector<double> sorted_h_;  // candidates of a row of cells are read contiguously
   double support_ = 2.0;
+  Evaluation evaluation_;
 };
 
 // The plain kernel and its first derivative for a kernel chosen at run time; for the

@@ -3,6 +3,7 @@
 #include "anvil/lanes.hpp"
 #include "anvil/energy_equation.hpp"
 #include "anvil/momentum.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 #include "anvil/viscosity_lanes.hpp"
 
@@ -49,9 +50,10 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
     std::array<D4, Dim> acc{};
     typename ViscosityLanes<Dim>::Sums viscous;
     D4 work = zero();
-    const std::size_t end = nl.end(i);
-    for (std::size_t k = nl.begin(i); k < end; k += width) {
-      const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+    const auto pairs = pairs_of(nl, i);
+    const std::size_t end = pairs.n;
+    for (std::size_t k = 0; k < end; k += width) {
+      const Block bl = block(pairs.j + k, end - k, static_cast<std::uint32_t>(i));
       const auto xj = gather_rows<Dim>(xs, bl.j, Dim);
       const auto vj = gather_rows<Dim>(vs, bl.j, Dim);
       std::array<D4, Dim> xij, vij;
@@ -59,7 +61,7 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         xij[d] = p.x[i][d] - xj[d];
         vij[d] = p.v[i][d] - vj[d];
       }
-      const D4 f = load(&nl.f[k], end - k);  // +0 past the list's end: no term there
+      const D4 f = load(pairs.f + k, end - k);  // +0 past the list's end: no term there
       std::array<D4, 4> sj4;  // m, h, c, rho of the neighbours (with the viscosity)
       if constexpr (Viscosity)
         sj4 = viscosity->neighbours(bl);

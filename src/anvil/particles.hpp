@@ -180,4 +180,14 @@ inline Mat3 Particles<Dim>::spin(std::size_t i) const {
   return 0.5 * (L3 - L3.transpose());
 }
 
+// V_i = m_i / rho_i of every particle held (the ghosts too): what the pair loops read, once
+// per particle rather than one division per pair.
+template <int Dim>
+std::vector<double> volumes(const Particles<Dim>& p) {
+  std::vector<double> volume(p.size());
+#pragma omp parallel for schedule(static) if (threaded(p.owned))
+  for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
+  return volume;
+}
+
 }  // namespace anvil

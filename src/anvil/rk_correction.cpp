@@ -1,6 +1,7 @@
 #include "anvil/rk_correction.hpp"
 
 #include "anvil/isa.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/rk_particle.hpp"
 
 #include <vector>
@@ -11,10 +12,9 @@ template <int Dim>
 void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
                                double max_condition, CorrectionCoefficients<Dim>& out) {
   rk_detail::prepare(out, p.owned);
-  std::vector<double> volume(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
+  const std::vector<double> volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
-    rk_detail::correct_particle(i, p, nl, volume.data(), max_condition, out);
+    rk_detail::correct_particle(i, p, nl, pairs_of(nl, i), volume.data(), max_condition, out);
   });
   rk_detail::count_fallbacks(out);
 }

@@ -85,7 +85,8 @@ void count_fallbacks(CorrectionCoefficients<Dim>& out) {
 // whether it fell back to the plain kernel.
 template <int Dim>
 ANVIL_LANE bool correct_particle(std::size_t i, const Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                                 const double* volume, double max_condition, CorrectionCoefficients<Dim>& out) {
+                                 const typename NeighbourList<Dim>::Pairs& pairs, const double* volume,
+                                 double max_condition, CorrectionCoefficients<Dim>& out) {
   using namespace lanes;
   using P = Eigen::Matrix<double, Dim + 1, 1>;
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
@@ -99,9 +100,9 @@ ANVIL_LANE bool correct_particle(std::size_t i, const Particles<Dim>& p, const N
   std::array<D4, L::n2> sw_lanes{};
   std::array<D4, L::n3> sf_lanes{};
   sw_lanes[0][0] = volume[i] * nl.w_self[i];
-  const std::size_t end = nl.end(i);
-  for (std::size_t k = nl.begin(i); k < end; k += width) {
-    const Block b = block(nl.j.data() + k, end - k, static_cast<std::uint32_t>(i));
+  const std::size_t end = pairs.n;
+  for (std::size_t k = 0; k < end; k += width) {
+    const Block b = block(pairs.j + k, end - k, static_cast<std::uint32_t>(i));
     std::array<D4, L::n> q;
     q[0] = splat(1.0);
     const auto xj = gather_rows<Dim>(p.x.data()->data(), b.j, Dim);
@@ -112,8 +113,8 @@ ANVIL_LANE bool correct_particle(std::size_t i, const Particles<Dim>& p, const N
 #pragma GCC unroll 32
     for (int t = 0; t < L::n2; ++t) qq[t] = q[layout.a2[t]] * q[layout.b2[t]];
     const D4 vj = gather(volume, b.j);
-    const D4 Vw = where(b.valid, vj * load(&nl.w[k], end - k));
-    const D4 Vf = where(b.valid, vj * load(&nl.f[k], end - k));
+    const D4 Vw = where(b.valid, vj * load(pairs.w + k, end - k));
+    const D4 Vf = where(b.valid, vj * load(pairs.f + k, end - k));
 #pragma GCC unroll 32
     for (int t = 0; t < L::n2; ++t) sw_lanes[t] += Vw * qq[t];
 #pragma GCC unroll 32

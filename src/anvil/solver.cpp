@@ -56,6 +56,7 @@ class SphSolver final : public Solver {
  public:
   explicit SphSolver(const SimulationConfig& config)
       : cfg_(config), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
+    nl_.store_pairs = cfg_.store_pairs;
     allocate_core();
     if (comm_.distributed()) {
       halo_ = std::make_unique<parallel::Halo<Dim>>(comm_, p_, rk_);
@@ -520,8 +521,10 @@ class SphSolver final : public Solver {
   // the pair loops), with the owned particles only (no ghosts). Called before a build, so
   // the pairs are those of the last list.
   void rebalance() {
-    if (nl_.count.size() != p_.owned) return;  // no list yet
-    const double pairs = static_cast<double>(nl_.pair_count()) + static_cast<double>(p_.owned);
+    if (nl_.offset.size() != p_.owned + 1) return;  // no list yet
+    const std::vector<std::uint32_t> count = nl_.pair_counts();
+    double pairs = static_cast<double>(p_.owned);
+    for (const auto c : count) pairs += static_cast<double>(c);
     const double mean = comm_.sum(pairs) / comm_.size();
     if (!(comm_.max(pairs) > 1.1 * mean)) return;
     std::vector<double> xyz;
@@ -531,7 +534,7 @@ class SphSolver final : public Solver {
       const Vec3 x = embed_point(p_.x[i]);
       xyz.insert(xyz.end(), {x.x(), x.y(), x.z()});
       gid.push_back(static_cast<std::uint32_t>(p_.id[i]));
-      weight.push_back(static_cast<float>(nl_.count[i] + 1));
+      weight.push_back(static_cast<float>(count[i] + 1));
     }
     halo_->migrate(parallel::partition(comm_, xyz, gid, weight));
     ++rebalances_;

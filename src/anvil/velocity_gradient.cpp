@@ -1,6 +1,7 @@
 #include "anvil/boundary_particle.hpp"
 #include "anvil/isa.hpp"
 #include "anvil/lanes.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 #include "anvil/rk_particle.hpp"
 
@@ -17,21 +18,21 @@ namespace {
 
 // Particle i's rates from the kernel as i sees it (K::Row) and V_j = volume[j].
 template <int Dim, class Row>
-ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const NeighbourList<Dim>& nl, const double* volume,
-                                  const Row& kernel_i, std::size_t i) {
+ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const typename NeighbourList<Dim>::Pairs& pairs,
+                                  const double* volume, const Row& kernel_i, std::size_t i) {
   using namespace lanes;
   using Mat = typename Particles<Dim>::Mat;
   // Four pairs at a time (lanes.hpp), each sum in its lanes.
   D4 L_lanes[Dim][Dim] = {};
   D4 drho_lanes = zero();
-  const std::size_t end = nl.end(i);
-  for (std::size_t k = nl.begin(i); k < end; k += width) {
-    const Block bl = block(&nl.j[k], end - k, static_cast<std::uint32_t>(i));
+  const std::size_t end = pairs.n;
+  for (std::size_t k = 0; k < end; k += width) {
+    const Block bl = block(pairs.j + k, end - k, static_cast<std::uint32_t>(i));
     const auto xj = gather_rows<Dim>(p.x.data()->data(), bl.j, Dim);
     const auto vj = gather_rows<Dim>(p.v.data()->data(), bl.j, Dim);
     std::array<D4, Dim> xij;
     for (int d = 0; d < Dim; ++d) xij[d] = p.x[i][d] - xj[d];
-    const std::array<D4, Dim> g = kernel_i.gradient(load(&nl.w[k], end - k), load(&nl.f[k], end - k), xij);
+    const std::array<D4, Dim> g = kernel_i.gradient(load(pairs.w + k, end - k), load(pairs.f + k, end - k), xij);
     const D4 mj = where(bl.valid, gather(p.m.data(), bl.j));
     const D4 Vj = where(bl.valid, gather(volume, bl.j));
     for (int a = 0; a < Dim; ++a) {
@@ -50,22 +51,15 @@ ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const NeighbourList<Dim>& n
     for (int b = 0; b < Dim; ++b) Li(a, b) = L[a][b];
 }
 
-template <int Dim>
-std::vector<double> volumes(const Particles<Dim>& p) {  // V_j once per particle, not once per pair
-  std::vector<double> volume(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
-  return volume;
-}
-
 }  // namespace
 
 template <int Dim, class K>
 void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel, const BoundaryPart* boundary) {
   const std::vector<double> volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
-    if (boundary) boundary_detail::detect_particle(p, kernel.nl, volume.data(), *boundary, i);
-    rates_of_particle(p, kernel.nl, volume.data(), kernel.row(i), i);
+    const auto pairs = pairs_of(kernel.nl, i);
+    if (boundary) boundary_detail::detect_particle(p, kernel.nl, pairs, volume.data(), *boundary, i);
+    rates_of_particle(p, pairs, volume.data(), kernel.row(i), i);
   });
 }
 
@@ -80,9 +74,10 @@ void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl
   const std::vector<double> volume = volumes(p);
   const CorrectedKernel<Dim> kernel{nl, rk};
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
-    rk_detail::correct_particle(i, p, nl, volume.data(), max_condition, rk);
-    if (boundary) boundary_detail::detect_particle(p, nl, volume.data(), *boundary, i);
-    rates_of_particle(p, nl, volume.data(), kernel.row(i), i);
+    const auto pairs = pairs_of(nl, i);  // evaluated once for the three loops over them
+    rk_detail::correct_particle(i, p, nl, pairs, volume.data(), max_condition, rk);
+    if (boundary) boundary_detail::detect_particle(p, nl, pairs, volume.data(), *boundary, i);
+    rates_of_particle(p, pairs, volume.data(), kernel.row(i), i);
   });
   rk_detail::count_fallbacks(rk);
 }

@@ -1,3 +1,5 @@
+#include "anvil/isa.hpp"
+#include "anvil/pair_kernel.hpp"
 #include "anvil/passes.hpp"
 
 namespace anvil {
@@ -8,15 +10,17 @@ template <int Dim>
 void xsph(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Xsph& params,
           std::vector<typename Particles<Dim>::Vec>& xsph_velocity) {
   using Vec = typename Particles<Dim>::Vec;
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.owned; ++i) {
+  // In the loop compiled per instruction set (isa.hpp): a list that does not store its pairs
+  // evaluates them there.
+  for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     Vec sum = Vec::Zero();
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl.j[k];
-      sum += (2.0 * p.m[j] / (p.rho[i] + p.rho[j]) * nl.w[k]) * (p.v[j] - p.v[i]);
+    const auto pairs = pairs_of(nl, i);
+    for (std::size_t k = 0; k < pairs.n; ++k) {
+      const std::size_t j = pairs.j[k];
+      sum += (2.0 * p.m[j] / (p.rho[i] + p.rho[j]) * pairs.w[k]) * (p.v[j] - p.v[i]);
     }
     xsph_velocity[i] = params.epsilon * sum;
-  }
+  });
 }
 
 template void xsph<2>(Particles<2>&, const NeighbourList<2>&, const Xsph&, std::vector<Particles<2>::Vec>&);

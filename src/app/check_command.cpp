@@ -16,15 +16,18 @@ void add_check_command(CLI::App& app, int& exit_code) {
     std::string scene;
     double spacing_factor = 1.0;
     std::optional<double> memory_limit;
+    bool low_memory = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENE", args->scene, "Scene file (YAML)")->required();
   cmd->add_option("--spacing-factor", args->spacing_factor, "As for anvil run")->check(CLI::PositiveNumber);
   add_memory_limit_option(*cmd, args->memory_limit);
+  add_low_memory_option(*cmd, args->low_memory);
   cmd->callback([args, &exit_code] {
     try {
       const scene::MeshReuse reuse;  // the estimate's samples and the scene read each mesh once
-      const scene::Overrides overrides{std::nullopt, args->spacing_factor};
+      scene::Overrides overrides{std::nullopt, args->spacing_factor};
+      overrides.low_memory = args->low_memory;
       const run::MemoryBudget budget = memory_budget(args->memory_limit);
       // Before the particles are placed: a scene too large for the machine is refused
       // rather than let grow until the system runs out of memory.

@@ -26,6 +26,10 @@ void add_mesh_command(CLI::App& app, int& exit_code);
 // scene's memory before they load it.
 void add_memory_limit_option(CLI::App& cmd, std::optional<double>& limit);
 
+// --low-memory on the same commands: the neighbour pairs' kernel values evaluated in each
+// pass instead of stored (scene::Overrides::low_memory).
+void add_low_memory_option(CLI::App& cmd, bool& low_memory);
+
 // --memory-limit when given, else what this process may use (run::available_memory).
 run::MemoryBudget memory_budget(const std::optional<double>& limit);
 

@@ -26,6 +26,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
     bool json = false;
     std::string out;
     std::optional<double> memory_limit;
+    bool low_memory = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENE", args->scene, "Scene file (YAML)")->required();
@@ -41,14 +42,16 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                   "Folder the run will write to: the cost of a frame is measured there, in a "
                   "temporary subfolder (default: the system's temporary folder)");
   add_memory_limit_option(*cmd, args->memory_limit);
+  add_low_memory_option(*cmd, args->low_memory);
   cmd->callback([args, &exit_code] {
     if (args->threads > 0) omp_set_num_threads(args->threads);
     const run::MemoryBudget budget = memory_budget(args->memory_limit);
     run::Estimate e;
     try {
       const scene::MeshReuse reuse;  // the samples read each mesh once
-      e = run::estimate_scene(args->scene, scene::Overrides{std::nullopt, args->spacing_factor},
-                              run::EstimateOptions{args->calibration, args->out});
+      scene::Overrides overrides{std::nullopt, args->spacing_factor};
+      overrides.low_memory = args->low_memory;
+      e = run::estimate_scene(args->scene, overrides, run::EstimateOptions{args->calibration, args->out});
     } catch (const scene::InputError& err) {
       fmt::print(stderr, "{}\n", err.what());
       exit_code = exit_bad_input;

@@ -84,6 +84,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     std::optional<double> checkpoint_interval;
     std::optional<double> checkpoint_wall_interval;
     std::optional<double> memory_limit;
+    bool low_memory = false;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SCENE", args->scene, "Scene file (YAML); with --resume, the one the run started from");
@@ -106,6 +107,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
                   "Wall-clock s between checkpoints, instead of the scene's output.checkpoint.wall_interval")
       ->check(CLI::PositiveNumber);
   add_memory_limit_option(*cmd, args->memory_limit);
+  add_low_memory_option(*cmd, args->low_memory);
   cmd->callback([args, &exit_code] {
     std::optional<Resumed> resumed;
     if (!args->resume.empty()) {
@@ -127,6 +129,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
     if (args->spacing_factor) overrides.spacing_factor = *args->spacing_factor;
     if (args->checkpoint_interval) overrides.checkpoint_interval = args->checkpoint_interval;
     if (args->checkpoint_wall_interval) overrides.checkpoint_wall_interval = args->checkpoint_wall_interval;
+    overrides.low_memory = args->low_memory;
     const std::string scene_file = args->scene.empty() ? resumed->scene : args->scene;
 
     int threads = args->threads;

@@ -10,6 +10,7 @@
 //                                      # (one case per process: the peak is the process's)
 //   scene_bench --anvil_memory=DIM,N,1 # the same with the Taylor bars' scheme
 //   scene_bench --anvil_case=FILE      # a scene file run to its end: each stage's share
+//   scene_bench --anvil_low_memory ... # any of the above as `anvil run --low-memory` runs it
 #include "anvil/scene/scene.hpp"
 #include "anvil/solver.hpp"
 
@@ -115,11 +116,15 @@ std::string scene_text(int dim, double n, Scheme scheme = Scheme::paper) {
          "effects: {energy: true, viscosity: true, correction: true, boundary: true, contact: true}\n";
 }
 
+bool low_memory = false;  // --anvil_low_memory
+
 std::unique_ptr<anvil::Solver> make_solver(int dim, double n, Scheme scheme = Scheme::paper) {
   const auto path = std::filesystem::temp_directory_path() /
                     fmt::format("anvil_scene_bench_{}.yaml", ::getpid());
   std::ofstream(path) << scene_text(dim, n, scheme);
-  const anvil::scene::Scene scene = anvil::scene::load_scene(path);
+  anvil::scene::Overrides overrides;
+  overrides.low_memory = low_memory;
+  const anvil::scene::Scene scene = anvil::scene::load_scene(path, overrides);
   std::filesystem::remove(path);
   return anvil::Solver::create(scene.config);
 }
@@ -158,7 +163,9 @@ int memory(int dim, double n, Scheme scheme) {
 // A whole scene (the paper's cases) run to its end time with stage timing: the share of the
 // step each stage takes, as one JSON line.
 int whole_case(const std::string& file) {
-  const anvil::scene::Scene scene = anvil::scene::load_scene(file);
+  anvil::scene::Overrides overrides;
+  overrides.low_memory = low_memory;
+  const anvil::scene::Scene scene = anvil::scene::load_scene(file, overrides);
   const auto solver = anvil::Solver::create(scene.config);
   solver->time_stages(true);
   while (solver->time() < scene.config.time.end_time * (1 - 1e-12)) solver->step();
@@ -224,6 +231,13 @@ std::vector<long> list_flag(int& argc, char** argv, const std::string& flag, std
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int a = 1; a < argc; ++a)
+    if (std::string(argv[a]) == "--anvil_low_memory") {
+      low_memory = true;
+      for (int b = a; b + 1 < argc; ++b) argv[b] = argv[b + 1];
+      --argc;
+      break;
+    }
   for (int a = 1; a < argc; ++a)
     if (std::string(argv[a]).rfind("--anvil_case=", 0) == 0) return whole_case(argv[a] + 13);
   const auto mem = list_flag(argc, argv, "--anvil_memory", {});

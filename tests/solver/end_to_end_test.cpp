@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace anvil {
 namespace {
@@ -203,6 +204,44 @@ TEST(Threads, SameStateOnOneAndTwoThreads) {
   EXPECT_TRUE(one.first == two.first);
   EXPECT_TRUE(one.second == two.second);
 }
+
+// Without the pairs stored (--low-memory), every pass evaluates a particle's pairs as the
+// neighbour refresh does (pair_kernel.hpp): the same state bit for bit with every effect
+// that reads the pairs on (the kernel correction with the plain and the consistent force,
+// the boundary detection, viscosity, the energy equation, XSPH, artificial stress, contact
+// with friction and the spread of its force), in a sixth of the pair slots' bytes (4 of 24
+// per slot; 5x is the assertion, for the allocator's rounding).
+void same_state_without_stored_pairs(int dim, bool consistent) {
+  auto run = [&](bool store) {
+    SimulationConfig c = block_on_plane(dim, 50.0, true);
+    c.bodies[0].velocity = Vec3(5, -50, 0);
+    c.effects.correction->consistent_momentum = consistent;
+    c.effects.contact->friction = Friction{0.2};
+    c.effects.contact->spread = true;
+    c.effects.xsph = Xsph{};
+    if (!consistent) c.effects.artificial_stress = ArtificialStress{};
+    c.store_pairs = store;
+    const auto s = Solver::create(c);
+    for (int n = 0; n < 30; ++n) s->step();
+    std::vector<std::vector<double>> values;
+    for (const auto& f : s->fields()) values.emplace_back(f.values.begin(), f.values.end());
+    std::size_t slots = 0;
+    for (const auto& [part, bytes] : s->memory_use())
+      if (part == "neighbour pair slots") slots = bytes;
+    return std::make_tuple(values, slots, s->max_penetration());
+  };
+  const auto [stored, stored_slots, stored_penetration] = run(true);
+  const auto [evaluated, evaluated_slots, evaluated_penetration] = run(false);
+  ASSERT_GT(stored_penetration, 0.0) << "the block should be in contact";
+  ASSERT_EQ(stored.size(), evaluated.size());
+  for (std::size_t k = 0; k < stored.size(); ++k) EXPECT_TRUE(stored[k] == evaluated[k]) << "field " << k;
+  EXPECT_EQ(stored_penetration, evaluated_penetration);
+  EXPECT_LT(5 * evaluated_slots, stored_slots);
+}
+
+TEST(LowMemory, SameStateWithThePairsEvaluatedInThePasses2D) { same_state_without_stored_pairs(2, false); }
+TEST(LowMemory, SameStateWithThePairsEvaluatedInThePasses3D) { same_state_without_stored_pairs(3, false); }
+TEST(LowMemory, SameStateWithTheConsistentForce3D) { same_state_without_stored_pairs(3, true); }
 
 // The solver stores the particles of each body in cell order (reordered every few neighbour
 // builds), but output stays in the scene's order: point ids in frames never change. Two bodies

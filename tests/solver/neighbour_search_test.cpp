@@ -4,10 +4,12 @@
 // than s / 2.
 #include "anvil/neighbour_search.hpp"
 #include "anvil/kernels.hpp"
+#include "anvil/pair_kernel.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 #include <set>
 
@@ -71,6 +73,61 @@ void compare_with_brute_force(std::size_t n, unsigned seed, double skin) {
   if (skin > 0.0) {
     EXPECT_GT(nl.candidate.size(), pairs) << "the skin should add candidates";
   }
+}
+
+// A list that does not store its pairs gives each particle's from pairs_of: the same
+// neighbours in the same order with W and dW/dr/r of the same bits as the stored list's, for
+// both kernels, one h for all and h varying from particle to particle, after the particles
+// have moved within the skin (with coincident particles and a far outlier, as above).
+template <int Dim>
+void evaluated_pairs_are_the_stored(unsigned seed, bool uniform_h, KernelType kernel) {
+  using Vec = typename NeighbourList<Dim>::Vec;
+  const std::size_t n = 3000;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.15), unit(-0.01, 0.01);
+  std::vector<Vec> x(n);
+  std::vector<double> h(n, 0.1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = pos(rng);
+    if (!uniform_h) h[i] = hs(rng);
+  }
+  x[0] = Vec::Constant(50.0);
+  x[1] = x[2];
+  NeighbourList<Dim> stored, evaluated;
+  evaluated.store_pairs = false;
+  for (auto* nl : {&stored, &evaluated}) nl->build(x, h, n, 2.0, 0.05);
+  for (auto& xi : x)
+    for (int d = 0; d < Dim; ++d) xi[d] += unit(rng);  // at most 0.0174, within the skin's half
+  for (auto* nl : {&stored, &evaluated}) nl->evaluate_kernel(x, h, kernel);
+  ASSERT_TRUE(evaluated.j.empty() && evaluated.w.empty() && evaluated.f.empty()) << "nothing stored per slot";
+  const auto counts = evaluated.pair_counts();
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto a = pairs_of(stored, i), b = pairs_of(evaluated, i);
+    ASSERT_EQ(a.n, stored.end(i) - stored.begin(i));
+    ASSERT_EQ(a.n, b.n) << "particle " << i;
+    ASSERT_EQ(counts[i], b.n);
+    total += b.n;
+    for (std::size_t k = 0; k < a.n; ++k) {
+      ASSERT_EQ(a.j[k], b.j[k]) << "particle " << i << ", pair " << k;
+      ASSERT_EQ(std::memcmp(&a.w[k], &b.w[k], sizeof(double)), 0) << "W of particle " << i << ", pair " << k;
+      ASSERT_EQ(std::memcmp(&a.f[k], &b.f[k], sizeof(double)), 0) << "F of particle " << i << ", pair " << k;
+    }
+  }
+  EXPECT_EQ(total, stored.pair_count());
+  EXPECT_EQ(total, evaluated.pair_count());
+  EXPECT_GT(total, 10 * n);
+  EXPECT_EQ(stored.w_self, evaluated.w_self);
+  EXPECT_LT(5 * evaluated.slot_bytes(), stored.slot_bytes());
+}
+
+TEST(NeighbourSearch, EvaluatedPairsAreTheStored2D) {
+  evaluated_pairs_are_the_stored<2>(21, true, KernelType::cubic_spline);
+  evaluated_pairs_are_the_stored<2>(22, false, KernelType::wendland_c2);
+}
+TEST(NeighbourSearch, EvaluatedPairsAreTheStored3D) {
+  evaluated_pairs_are_the_stored<3>(23, false, KernelType::cubic_spline);
+  evaluated_pairs_are_the_stored<3>(24, true, KernelType::wendland_c2);
 }
 
 TEST(NeighbourSearch, EqualsBruteForce2D) { compare_with_brute_force<2>(5000, 1, 0.0); }

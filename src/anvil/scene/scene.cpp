@@ -44,6 +44,7 @@ class Parser {
     s.name = top.string("name", file_.stem().string());
     const std::size_t errors_before = diag_.count();
     s.config.dimension = top.integer("dimension", 3, 2, 3);
+    s.config.store_pairs = !overrides.low_memory;
     // Every vector's length follows the dimension: with a bad one, they would all be reported.
     if (diag_.count() > errors_before) diag_.throw_if_any();
     dim_ = s.config.dimension;

@@ -53,6 +53,9 @@ struct Overrides {
   // A body that would have more particles is refused before any is placed (a spacing typed
   // in the wrong unit); a fuzzer lowers it to stay within its memory limit.
   double max_particles = 1e9;
+  // --low-memory: SimulationConfig::store_pairs off. Not part of what a checkpoint
+  // remembers: it changes no result, so a run may resume with or without it.
+  bool low_memory = false;
 };
 
 // What a scene will hold, from its keys alone: every key parsed and checked as by
