@@ -177,21 +177,6 @@ TEST(MemoryRefusal, NamesNeededAvailableAndASpacingFactorThatFits) {
   const auto twice = run::memory_refusal(e, {8e9, "--memory-limit"}, 2.0);
   ASSERT_TRUE(twice);
   EXPECT_NE(twice->find(fmt::format("--spacing-factor {:g} ", 2 * factor)), std::string::npos) << *twice;
-  // With the pair slots' bytes known, --low-memory comes first where it would fit: 20 of each
-  // slot's 24 bytes go, and their share of a rebuild's peak (the sample's half more).
-  e.pair_bytes_per_particle = 900;
-  const double low = e.memory_bytes - e.particles * 1.5 * 900 * 20.0 / 24.0;  // 11.1 GB
-  EXPECT_EQ(run::memory_refusal(e, {8e9, "--memory-limit"}, 1.0)->find("--low-memory"), std::string::npos)
-      << "11.1 GB does not fit 90 % of 8 GB";
-  const auto with_low = run::memory_refusal(e, {16e9, "--memory-limit"}, 1.0);
-  ASSERT_TRUE(with_low);
-  EXPECT_NE(with_low->find(fmt::format("16.0 GB are available (--memory-limit): use --low-memory (about {:.1f} GB), "
-                                       "--spacing-factor ",
-                                       low / 1e9)),
-            std::string::npos)
-      << *with_low;
-  e.low_memory = true;  // already on: only the spacing
-  EXPECT_EQ(run::memory_refusal(e, {16e9, "--memory-limit"}, 1.0)->find("--low-memory"), std::string::npos);
 }
 
 TEST(DiskVerdict, RefusesWhatCannotFitAndWarnsWhenLittleWouldBeLeft) {

@@ -218,8 +218,6 @@ Estimate estimate_scene(const std::filesystem::path& scene_file, const scene::Ov
   for (std::size_t b = 0; b < plan.bodies.size(); ++b)
     e.particles += f_large == 1.0 || plan.bodies[b].mesh ? large.body_particles.at(b) * scale : plan.bodies[b].particles;
   e.neighbours_per_particle = large.neighbours;
-  e.pair_bytes_per_particle = large.particles > 0 ? large.pair_bytes / large.particles : 0;
-  e.low_memory = overrides.low_memory;
   e.reach_over_spacing = large.reach_over_spacing;
   const double n = e.particles, n2 = large.particles;
   // y(n) on the line through the two samples (its slope not below `floor`), or through the
@@ -362,15 +360,9 @@ std::optional<std::string> memory_refusal(const Estimate& e, const MemoryBudget&
   const double particle_bytes = e.particles * e.memory_per_particle;
   const double fixed = e.memory_bytes - particle_bytes;
   const double room = 0.9 * budget.bytes - fixed;
-  // Without the pairs stored, 20 of each slot's 24 bytes go, and with them their share of a
-  // rebuild's peak (the half more of measure()).
-  const double low = e.low_memory ? e.memory_bytes
-                                  : e.memory_bytes - e.particles * 1.5 * e.pair_bytes_per_particle * 20.0 / 24.0;
-  const std::string low_advice =
-      !e.low_memory && low < 0.9 * budget.bytes ? fmt::format("--low-memory (about {:.1f} GB), ", low / 1e9) : "";
   if (room > 0 && particle_bytes > 0) {
     const double extra = std::ceil(10.0 * std::pow(particle_bytes / room, 1.0 / dimension)) / 10.0;
-    advice = fmt::format("use {}--spacing-factor {:g} (about {:.1f} GB) or a machine with more memory", low_advice,
+    advice = fmt::format("use --spacing-factor {:g} (about {:.1f} GB) or a machine with more memory",
                          spacing_factor * extra, (fixed + particle_bytes / std::pow(extra, dimension)) / 1e9);
   } else {
     advice = "the targets alone need more: coarser distance grids, smaller meshes, or a machine with more memory";

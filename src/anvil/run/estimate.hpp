@@ -31,8 +31,6 @@ struct Estimate {
   std::int64_t steps_without_mass_scaling = 0;  // with mass scaling: the steps it saves and these
   double memory_bytes = 0;             // peak resident memory of the run's process
   double memory_per_particle = 0;      // bytes, what each particle adds to it
-  double pair_bytes_per_particle = 0;  // of that, the neighbour pair slots'
-  bool low_memory = false;             // estimated with --low-memory
   std::int64_t calibration_steps = 0;
   double seconds_per_step = 0;         // the sample's, scaled to the scene's particles
   double setup_seconds = 0;            // placing the particles and building the solver
