@@ -34,16 +34,11 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
                      const PlainPairTerms<Dim>& joined) {
   using Mat = typename Particles<Dim>::Mat;
   using Vec = typename Particles<Dim>::Vec;
-  // sigma_i and V_j once per particle.
-  std::vector<Mat> sigma(p.size());
-  std::vector<double> volume(p.size());
-#pragma omp parallel for schedule(static) if (threaded(p.owned))
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    sigma[i] = p.total_stress(i);
-    volume[i] = p.m[i] / p.rho[i];
-  }
+  // V_j once per particle; sigma_j = S_j - p_j I from S and p as the pass reads them (the
+  // arithmetic of Particles::total_stress, so the same bits, without an array of it).
+  const std::vector<double> volume = volumes(p);
   const double* xs = p.x.data()->data();
-  const double* sig = sigma.data()->data();
+  const double* ss = p.S.data()->data();  // 3x3 in both dimensions, column-major
   const double* bs = rk.b.data()->data();
   const double* dAs = rk.dA.data()->data();
   const double* dbs = rk.db.data()->data();
@@ -53,6 +48,7 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     using namespace lanes;
     const auto kernel_i = CorrectedKernel<Dim>{nl, rk}.row(i);
+    const Mat sigma_i = p.total_stress(i);
     // Four pairs at a time (lanes.hpp), each component of the sum in its lanes.
     std::array<D4, Dim> acc{};
     typename ViscosityLanes<Dim>::Sums viscous;
@@ -83,13 +79,16 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
         gji[a] = t * w + Cf * xji[a];
       }
       const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
-      const auto sj_rows = gather_rows<Dim * Dim>(sig, bl.j, Dim * Dim);  // (a, b) at b * Dim + a
+      // S_j's (a, b) at b * 3 + a; sigma_j(a, b) = S_j(a, b) - p_j I(a, b), I(a, b) = 1 or 0.
+      const auto Sj = gather_rows<(Dim - 1) * 3 + Dim>(ss, bl.j, 9);
+      const D4 pj = gather(p.p.data(), bl.j);
+      const auto sigma_j = [&](int a, int b) { return Sj[b * 3 + a] - pj * (a == b ? 1.0 : 0.0); };
       for (int a = 0; a < Dim; ++a) {
-        D4 si = sigma[i](a, 0) * gij[0];
-        D4 sj = sj_rows[a] * gji[0];
+        D4 si = sigma_i(a, 0) * gij[0];
+        D4 sj = sigma_j(a, 0) * gji[0];
         for (int b = 1; b < Dim; ++b) {
-          si += sigma[i](a, b) * gij[b];
-          sj += sj_rows[b * Dim + a] * gji[b];
+          si += sigma_i(a, b) * gij[b];
+          sj += sigma_j(a, b) * gji[b];
         }
         acc[a] += Vj * (si - sj);
       }

@@ -7,6 +7,8 @@
 #include "anvil/particles.hpp"
 
 #include <omp.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -35,6 +37,15 @@ auto coords(const Grid& g, const Vec& p) {
 template <class T>
 void release(std::vector<T>& a) {
   std::vector<T>().swap(a);
+}
+
+// Hands the whole pages within [begin, end) back to the system (their contents are not read
+// again): the memory of an array already copied, before the array itself is freed.
+void discard(const void* begin, const void* end) {
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const std::uintptr_t lo = (reinterpret_cast<std::uintptr_t>(begin) + page - 1) / page * page;
+  const std::uintptr_t hi = reinterpret_cast<std::uintptr_t>(end) / page * page;
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
 }
 
 template <class Grid, std::size_t Dim>
@@ -241,9 +252,18 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
     }
   });
   for (std::size_t i = 0; i < owned; ++i) offset[i + 1] += offset[i];
+  // The other blocks appended a piece at a time, each piece's memory handed back to the system
+  // once copied: the list is never held twice, not even the blocks past the first.
   candidate = std::move(buffers[0]);
+  constexpr std::size_t piece = std::size_t{1} << 20;  // 4 MB
   for (std::size_t t = 1; t < buffers.size(); ++t) {
-    candidate.insert(candidate.end(), buffers[t].begin(), buffers[t].end());
+    const auto& buf = buffers[t];
+    for (std::size_t k = 0; k < buf.size(); k += piece) {
+      const std::size_t e = std::min(buf.size(), k + piece);
+      candidate.insert(candidate.end(), buf.begin() + static_cast<std::ptrdiff_t>(k),
+                       buf.begin() + static_cast<std::ptrdiff_t>(e));
+      discard(buf.data() + k, buf.data() + e);
+    }
     release(buffers[t]);
   }
 }

@@ -69,6 +69,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                                 {"memory_bytes", e.memory_bytes},
                                 {"memory_bytes_per_particle", e.memory_per_particle},
                                 {"memory_available_bytes", budget.bytes},
+                                {"low_memory", args->low_memory},
                                 {"calibration_steps", e.calibration_steps},
                                 {"seconds_per_step", e.seconds_per_step},
                                 {"setup_seconds", e.setup_seconds},
@@ -102,8 +103,9 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
         fmt::print("                         {} without mass scaling ({:.3g} x as many)\n",
                    e.steps_without_mass_scaling,
                    static_cast<double>(e.steps_without_mass_scaling) / static_cast<double>(std::max<std::int64_t>(e.steps, 1)));
-      fmt::print("peak memory              {:.4g} MB ({:.0f} bytes per particle); {:.4g} GB available ({})\n",
-                 e.memory_bytes / 1e6, e.memory_per_particle, budget.bytes / 1e9, budget.source);
+      fmt::print("peak memory              {:.4g} MB ({:.0f} bytes per particle{}); {:.4g} GB available ({})\n",
+                 e.memory_bytes / 1e6, e.memory_per_particle, args->low_memory ? ", --low-memory" : "",
+                 budget.bytes / 1e9, budget.source);
       fmt::print("                         (-15 % to +16 % of the measured peak on the scenes in README.md)\n");
       fmt::print("cost per step            {:.4g} s ({} calibration steps)\n", e.seconds_per_step,
                  e.calibration_steps);

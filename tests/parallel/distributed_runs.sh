@@ -7,7 +7,8 @@
 # for the wall clock and the distribution. The paper's three cases, the moving-punch forming
 # case, the start of the closed-die forging (contact spread over the kernel) and a coarse 3-D
 # Taylor bar (which re-partitions its particles on the way); one run with two threads per
-# rank. Then the failures: a numerical failure ends every rank with exit code 3 and one
+# rank; the Taylor bar and the closed die with --low-memory (the pairs, ghosts among them,
+# evaluated in each pass). Then the failures: a numerical failure ends every rank with exit code 3 and one
 # message, a missing scene exits 2 with one message; and resumes on other numbers of ranks.
 # Usage: distributed_runs.sh MPIRUN ANVIL SOURCE_DIR WORK_DIR PYTHON
 set -euo pipefail
@@ -111,6 +112,17 @@ PY
 ranks 2 "$anvil" run "$src/cases/plate_wave.yaml" --threads 2 --out "$work/threads" >"$work/threads.log" 2>&1 \
   || { cat "$work/threads.log"; fail "plate_wave on 2 ranks x 2 threads failed"; }
 compare plate_wave_threads "$work/plate_wave-1" "$work/threads" 2
+
+# --low-memory over ranks, against the one-process runs without it.
+ranks 3 "$anvil" run "$src/cases/validation/taylor_copper_190.yaml" --spacing-factor 2 --end-time 60e-6 --threads 1 \
+  --low-memory --out "$work/taylor-low" >"$work/taylor-low.log" 2>&1 \
+  || { cat "$work/taylor-low.log"; fail "the Taylor bar on 3 ranks with --low-memory failed"; }
+compare taylor_low_memory "$work/taylor-1" "$work/taylor-low" 3
+ranks 2 "$anvil" run "$src/cases/forming/closed_die.yaml" --spacing-factor 2 --end-time 2e-4 --threads 1 \
+  --low-memory --out "$work/closed_die-low" >"$work/closed_die-low.log" 2>&1 \
+  || { cat "$work/closed_die-low.log"; fail "the closed die on 2 ranks with --low-memory failed"; }
+compare closed_die_low_memory "$work/closed_die-1" "$work/closed_die-low" 2
+echo "taylor, closed_die with --low-memory: identical to the one-process runs"
 
 # A numerical failure (the guard, on whichever rank holds the particle): exit 3 on all, one message.
 set +e

@@ -573,6 +573,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
                               {"communication_share", result.wall_seconds > 0 ? d.halo_seconds / result.wall_seconds : 0.0}};
   }
   if (config.time.tool_speed_scale != 1.0) summary["tool_speed_scale"] = config.time.tool_speed_scale;
+  if (!config.store_pairs) summary["low_memory"] = true;  // --low-memory: the same results, less memory
   if (config.effects.mass_scaling)
     summary["quasi_static"] = {{"max_kinetic_to_internal_while_pressing", loop.max_kinetic_to_internal_pressing},
                                {"limit", quasi_static_limit}};
