@@ -85,9 +85,10 @@ for command in (["check"], ["run", "--out", work / "big_run"], ["estimate", "--j
     if refusal:
         needed, per_particle, factor, then = map(float, line.fullmatch(refusal[0]).groups())
         # 1.63 kB per particle measured for 1e6 particles of the benchmarks' 2-D scene, of the
-        # same physics as this one, built and stepped once (tests/bench/results.md), and half
-        # its 0.86 kB of pair slots for a later rebuild: 2.06 kB; the sample's within 25 %.
-        check(2.06 * 0.75 < per_particle < 2.06 * 1.25, f"{name}: {per_particle} kB per particle (2.06)")
+        # same physics as this one, built and stepped once (tests/bench/results.md), and twice
+        # its raw output fields (about 0.27 kB) for the copies a run holds for its output:
+        # 2.17 kB; the sample's within 25 %.
+        check(2.17 * 0.75 < per_particle < 2.17 * 1.25, f"{name}: {per_particle} kB per particle (2.17)")
         check(abs(needed - 1.92e7 * per_particle * 1e3 / 1e9) < 0.05 * needed, f"{name}: needed = particles x bytes")
         check(then < 8.0, f"{name}: the suggested --spacing-factor {factor} fits 8 GB ({then} GB)")
     check(peak < 400, f"{name} placed no particle: {peak:.0f} MB resident at its peak")
@@ -145,10 +146,9 @@ check(not (work / "many_frames").exists(), "run wrote nothing")
 
 # The predicted peak against the measured one: case 3.1 at 1.08e5 particles (extrapolated
 # fivefold from the sample) for 0.2 us, and the 3-D Taylor bar (1.07e4 particles, its own
-# sample) for 1 us, 50 steps into the impact. Within 25 %: the prediction allows for a
-# rebuild of the neighbour lists later in the run (half the pair slots), which the 2-D run's
-# few steps do not reach (+12 % seen), and a scene this small has a fixed part of its own
-# that grows with the run (-15 % seen for the bar; docs/performance.md, Memory prediction).
+# sample) for 1 us, 50 steps into the impact. Within 25 %: +11 % and -11 % seen
+# (docs/performance.md, Memory prediction; a scene this small has a fixed part of its own
+# that grows with the run).
 for scene, factor, end in (("cases/plate_wave.yaml", 0.1, 2e-7), ("cases/validation/taylor_copper_190.yaml", 1, 1e-6)):
     code, out, err, peak, wall = run("estimate", source / scene, "--json", "--spacing-factor", factor,
                                      "--calibration", 0.1)

@@ -64,7 +64,6 @@ struct Sample {
   double frame_bytes = 0;        // one frame's files
   double raw_particle_frame_bytes = 0;  // the particle fields before compression
   double state_bytes = 0;        // the solver's particle arrays, what a checkpoint holds
-  double pair_bytes = 0;         // its neighbour pair slots
   double neighbours = 0;         // lattice estimate, weighted by the particles
   double reach_over_spacing = 0; // the largest candidate radius, in its body's spacings
 };
@@ -158,17 +157,17 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
     s.mean_dt = s.steps ? (solver->time() - t0) / static_cast<double>(s.steps) : s.first_dt;
     for (const auto& [part, bytes] : solver->memory_use()) {
       if (part == "particle arrays") s.state_bytes = static_cast<double>(bytes);
-      if (part == "neighbour pair slots") s.pair_bytes = static_cast<double>(bytes);
     }
     const bool timed = options.calibration_seconds > 0;
     measure_frames(file, *solver, sc.config.targets, options.frame_dir, timed ? 2 : 1, timed ? 0.2 : 0.0, s);
   }
-  // A rebuild of the neighbour lists later in a run fills its per-thread candidate buffers
-  // (grown by doubling) beside the old lists and regrows them, which the sample's first
-  // lists, built from nothing, do not: about half the pair slots' bytes more. (A 3-D Taylor
-  // bar of 8.6e4 particles peaked 1.5 kB a particle higher after 50 steps than after 5; its
-  // pair slots are 3.4 kB a particle.)
-  s.peak_bytes = peak_resident_bytes() + 0.5 * s.pair_bytes;
+  // The sample's peak misses what a run holds for its output at its peak: the fields copied
+  // for the state guard and the frames (the solver's output scratch) and into VTK's arrays,
+  // about twice the raw particle fields. (Without this term, case 3.1 at 4.3e5 particles was
+  // predicted 16 % under the run's peak, and 38 % under with --low-memory; docs/performance.md,
+  // Memory prediction.) A rebuild of the neighbour lists later in the run peaks no higher than
+  // the first build (the old candidates are freed first, neighbour_search.cpp).
+  s.peak_bytes = peak_resident_bytes() + 2.0 * s.raw_particle_frame_bytes;
   return s;
 }
 
