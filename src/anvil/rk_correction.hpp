@@ -95,6 +95,8 @@ template <int Dim>
 struct PlainKernel {
   using Vec = Eigen::Matrix<double, Dim, 1>;
   const NeighbourList<Dim>& nl;
+  // value() and gradient() of slot k read a list that stores its pairs; the passes take a
+  // particle's pairs from pairs_of (pair_kernel.hpp) and its Row's lane gradient.
   double value(std::size_t /*i*/, std::size_t k, const Vec& /*xij*/) const { return nl.w[k]; }
   Vec gradient(std::size_t /*i*/, std::size_t k, const Vec& xij) const { return nl.f[k] * xij; }
   // The kernel as seen from particle i, for a pair loop over i's neighbours.

@@ -152,10 +152,10 @@ int memory(int dim, double n, Scheme scheme) {
     parts += fmt::format("\"{}\": {:.0f}, ", part, static_cast<double>(bytes) / particles);
     counted += static_cast<double>(bytes);
   }
-  fmt::print("{{\"scheme\": \"{}\", \"dimension\": {}, \"particles\": {}, \"bytes_per_particle\": {:.0f}, "
-             "\"process_peak_bytes\": {:.0f}, "
+  fmt::print("{{\"scheme\": \"{}\", \"low_memory\": {}, \"dimension\": {}, \"particles\": {}, "
+             "\"bytes_per_particle\": {:.0f}, \"process_peak_bytes\": {:.0f}, "
              "\"held_between_steps\": {{{}\"rest of the peak\": {:.0f}}}}}\n",
-             scheme_name(scheme), dim, particles, (peak - before) / particles, peak,
+             scheme_name(scheme), low_memory, dim, particles, (peak - before) / particles, peak,
              parts, (peak - before - counted) / particles);
   return 0;
 }
