@@ -522,7 +522,12 @@ class SphSolver final : public Solver {
   // the pairs are those of the last list.
   void rebalance() {
     if (nl_.offset.size() != p_.owned + 1) return;  // no list yet
-    const std::vector<std::uint32_t> count = nl_.pair_counts();
+    // Each particle's pairs at the last evaluation; in a list that does not store them, its
+    // candidates (about 1.3x as many for every particle: evaluating the pairs here would read
+    // the ghosts the halo has just dropped).
+    std::vector<std::uint32_t> count(p_.owned);
+    for (std::size_t i = 0; i < p_.owned; ++i)
+      count[i] = nl_.store_pairs ? nl_.count[i] : static_cast<std::uint32_t>(nl_.offset[i + 1] - nl_.offset[i]);
     double pairs = static_cast<double>(p_.owned);
     for (const auto c : count) pairs += static_cast<double>(c);
     const double mean = comm_.sum(pairs) / comm_.size();
