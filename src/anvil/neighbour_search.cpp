@@ -175,14 +175,12 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
   const std::size_t room = candidate_room(g, x, owned);
   buffers[0].reserve(room);
-  std::vector<std::size_t> block_begin(static_cast<std::size_t>(threads) + 1, owned);
   const double* xs = sorted_x_.data()->data();
   for_each_thread(threads, threaded(owned), [&](int thread, int team) ANVIL_INLINE {
     using namespace lanes;
     const auto t = static_cast<std::size_t>(thread);
     const auto nt = static_cast<std::size_t>(team);
     const std::size_t b = owned * t / nt, e = owned * (t + 1) / nt;
-    block_begin[t] = b;
     auto& buf = buffers[t];
     if (t > 0) buf.reserve(room / nt + 64);
     std::vector<std::uint32_t> scratch(256);  // one particle's candidates (3-D)
@@ -352,9 +350,7 @@ void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const
   const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
   evaluation_ = {x.data()->data(), h.data(), kernel, support_, h.empty() || *h_min == *h_max};
   w_self.resize(owned);
-  const bool cubic = kernel == KernelType::cubic_spline;
-  for (std::size_t i = 0; i < owned; ++i)
-    w_self[i] = cubic ? CubicSplineKernel<Dim>::value(0.0, h[i]) : WendlandC2Kernel<Dim>::value(0.0, h[i]);
+  for (std::size_t i = 0; i < owned; ++i) w_self[i] = kernel_value(kernel, Dim, 0.0, h[i]);
   if (!store_pairs) {
     release(j);
     release(w);
@@ -362,7 +358,7 @@ void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const
     release(count);
     return;
   }
-  if (cubic)
+  if (kernel == KernelType::cubic_spline)
     fill_kernel<Dim, CubicSplineKernel<Dim>>(*this);
   else
     fill_kernel<Dim, WendlandC2Kernel<Dim>>(*this);

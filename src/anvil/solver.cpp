@@ -302,6 +302,11 @@ class SphSolver final : public Solver {
     const auto* start = plan.step_start;
     const auto* drift_velocity = plan.drift_velocity;
     std::vector<Stage<Dim>> core;
+    // The fields a joined part reads from neighbours, added to its stage's once each.
+    const auto add_reads = [](std::vector<std::string>& reads, const std::vector<std::string>& more) {
+      for (const auto& field : more)
+        if (std::find(reads.begin(), reads.end(), field) == reads.end()) reads.push_back(field);
+    };
     const auto add = [&core](StageInfo info, std::function<void()> run) {
       if (info.parts.empty()) info.parts = {info.name};
       core.push_back({std::move(info), std::move(run), 0.0});
@@ -328,10 +333,7 @@ class SphSolver final : public Solver {
       gradient.name = "rates";
       gradient.parts = plan.rates_parts;
       gradient.parts.push_back("velocity_gradient_continuity");
-      for (const auto& field : plan.rates_reads)
-        if (std::find(gradient.neighbour_reads.begin(), gradient.neighbour_reads.end(), field) ==
-            gradient.neighbour_reads.end())
-          gradient.neighbour_reads.push_back(field);
+      add_reads(gradient.neighbour_reads, plan.rates_reads);
     }
     const std::optional<BoundaryPart> boundary = plan.rates_boundary;
     if (plan.rates_correction) {
@@ -356,9 +358,7 @@ class SphSolver final : public Solver {
     StageInfo info{"momentum", {"momentum"}, Place::forces, true, {"x", "m", "rho", "p", "S"}};
     if (consistent) info.neighbour_reads.push_back("correction");
     for (const auto& part : plan.pair_parts) info.parts.push_back(part);
-    for (const auto& field : plan.pair_reads)
-      if (std::find(info.neighbour_reads.begin(), info.neighbour_reads.end(), field) == info.neighbour_reads.end())
-        info.neighbour_reads.push_back(field);
+    add_reads(info.neighbour_reads, plan.pair_reads);
     if (info.parts.size() > 1) info.name = "pair_forces";
     PlainPairTerms<Dim> terms = plan.pair;
     if (consistent) {

@@ -118,13 +118,17 @@ std::string scene_text(int dim, double n, Scheme scheme = Scheme::paper) {
 
 bool low_memory = false;  // --anvil_low_memory
 
+anvil::scene::Scene load(const std::filesystem::path& file) {
+  anvil::scene::Overrides overrides;
+  overrides.low_memory = low_memory;
+  return anvil::scene::load_scene(file, overrides);
+}
+
 std::unique_ptr<anvil::Solver> make_solver(int dim, double n, Scheme scheme = Scheme::paper) {
   const auto path = std::filesystem::temp_directory_path() /
                     fmt::format("anvil_scene_bench_{}.yaml", ::getpid());
   std::ofstream(path) << scene_text(dim, n, scheme);
-  anvil::scene::Overrides overrides;
-  overrides.low_memory = low_memory;
-  const anvil::scene::Scene scene = anvil::scene::load_scene(path, overrides);
+  const anvil::scene::Scene scene = load(path);
   std::filesystem::remove(path);
   return anvil::Solver::create(scene.config);
 }
@@ -163,9 +167,7 @@ int memory(int dim, double n, Scheme scheme) {
 // A whole scene (the paper's cases) run to its end time with stage timing: the share of the
 // step each stage takes, as one JSON line.
 int whole_case(const std::string& file) {
-  anvil::scene::Overrides overrides;
-  overrides.low_memory = low_memory;
-  const anvil::scene::Scene scene = anvil::scene::load_scene(file, overrides);
+  const anvil::scene::Scene scene = load(file);
   const auto solver = anvil::Solver::create(scene.config);
   solver->time_stages(true);
   while (solver->time() < scene.config.time.end_time * (1 - 1e-12)) solver->step();

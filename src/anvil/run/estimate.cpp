@@ -163,8 +163,8 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
   }
   // The sample's peak misses what a run holds for its output at its peak: the fields copied
   // for the state guard and the frames (the solver's output scratch) and into VTK's arrays,
-  // about twice the raw particle fields. (Without this term, case 3.1 at 4.3e5 particles was
-  // predicted 16 % under the run's peak, and 38 % under with --low-memory; docs/performance.md,
+  // about twice the raw particle fields. (Without this term the prediction falls 16 % under
+  // the peak of case 3.1 at 4.3e5 particles, 38 % under with --low-memory; docs/performance.md,
   // Memory prediction.) A rebuild of the neighbour lists later in the run peaks no higher than
   // the first build (the old candidates are freed first, neighbour_search.cpp).
   s.peak_bytes = peak_resident_bytes() + 2.0 * s.raw_particle_frame_bytes;
