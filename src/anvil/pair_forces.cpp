@@ -7,8 +7,10 @@
 #include "anvil/passes.hpp"
 #include "anvil/viscosity_lanes.hpp"
 
+#include <algorithm>
 #include <array>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 namespace anvil {
@@ -19,8 +21,9 @@ namespace {
 // own header (momentum.hpp, artificial_viscosity.hpp, energy_equation.hpp). Each part keeps
 // its own accumulator, and they are added to a and de in a fixed order (the force, then the
 // viscosity's force and heating, then the energy equation's work), so the fused pass gives
-// the same bits as the parts run one by one.
-template <int Dim, bool Momentum, bool Viscosity, bool Energy>
+// the same bits as the parts run one by one. XSPH's sum is added pair by pair in the list's
+// order, the order of its own pass (xsph.cpp), not per lane: the same bits as that pass.
+template <int Dim, bool Momentum, bool Viscosity, bool Energy, bool Drift>
 void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& terms) {
   using Mat = typename Particles<Dim>::Mat;
   // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
@@ -40,6 +43,7 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
   std::optional<ViscosityLanes<Dim>> viscosity;
   if constexpr (Viscosity) viscosity.emplace(p, *terms.viscosity);
   const bool heat_to_de = terms.viscous_heating_to_energy;
+  const double xsph_epsilon = Drift ? terms.xsph->epsilon : 0.0;
   const double* xs = p.x.data()->data();
   const double* vs = p.v.data()->data();
   const double* ss = Momentum ? s.data()->data() : nullptr;
@@ -50,6 +54,7 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
     std::array<D4, Dim> acc{};
     typename ViscosityLanes<Dim>::Sums viscous;
     D4 work = zero();
+    typename Particles<Dim>::Vec drift = Particles<Dim>::Vec::Zero();
     const auto pairs = pairs_of(nl, i);
     const std::size_t end = pairs.n;
     for (std::size_t k = 0; k < end; k += width) {
@@ -91,39 +96,55 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
         work += mj * f * dot;
       }
       if constexpr (Viscosity) viscosity->add(viscous, p, i, bl, xij, vij, grad, sj4);
+      if constexpr (Drift) {
+        // 2 m_j / (rho_i + rho_j) W_ij (v_j - v_i), the arithmetic of xsph.cpp.
+        const D4 rhoj = Viscosity ? sj4[3] : gather(p.rho.data(), bl.j);
+        const D4 weight = (2.0 * mj) / (p.rho[i] + rhoj) * load(pairs.w + k, end - k);
+        const std::size_t real = std::min<std::size_t>(width, end - k);
+        for (int d = 0; d < Dim; ++d) {
+          const D4 term = weight * (vj[d] - p.v[i][d]);
+          for (std::size_t l = 0; l < real; ++l) drift[d] += term[l];
+        }
+      }
     }
     if constexpr (Momentum)
       for (int d = 0; d < Dim; ++d) p.a[i][d] += fold(acc[d]);
     if constexpr (Viscosity) viscosity->finish(p, i, viscous, *terms.viscous_heating, heat_to_de);
     if constexpr (Energy) p.de[i] -= 0.5 * fold(work);
+    if constexpr (Drift) (*terms.xsph_velocity)[i] = xsph_epsilon * drift;
   });
 }
 
-template <int Dim, bool Momentum, bool Viscosity>
+template <int Dim, bool Momentum, bool Viscosity, bool Drift>
 void with_energy(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& t) {
   if (t.energy_equation())
-    pair_loop<Dim, Momentum, Viscosity, true>(p, nl, t);
+    pair_loop<Dim, Momentum, Viscosity, true, Drift>(p, nl, t);
   else
-    pair_loop<Dim, Momentum, Viscosity, false>(p, nl, t);
+    pair_loop<Dim, Momentum, Viscosity, false, Drift>(p, nl, t);
 }
 
-template <int Dim, bool Momentum>
+template <int Dim, bool Momentum, bool Drift>
 void with_viscosity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& t) {
   if (t.viscosity != nullptr)
-    with_energy<Dim, Momentum, true>(p, nl, t);
+    with_energy<Dim, Momentum, true, Drift>(p, nl, t);
   else
-    with_energy<Dim, Momentum, false>(p, nl, t);
+    with_energy<Dim, Momentum, false, Drift>(p, nl, t);
 }
 
 }  // namespace
 
 template <int Dim>
 void plain_pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& terms) {
+  // XSPH rides with the force only (the solver's pass always has it): fewer variants to compile.
+  if ((terms.xsph != nullptr) != (terms.xsph_velocity != nullptr) || (terms.xsph != nullptr && !terms.momentum))
+    throw std::logic_error("plain_pair_terms: XSPH joins the pass with the force and its velocity array");
   if (!terms.momentum && terms.viscosity == nullptr && !terms.energy_equation()) return;
-  if (terms.momentum)
-    with_viscosity<Dim, true>(p, nl, terms);
+  if (terms.xsph != nullptr)
+    with_viscosity<Dim, true, true>(p, nl, terms);
+  else if (terms.momentum)
+    with_viscosity<Dim, true, false>(p, nl, terms);
   else
-    with_viscosity<Dim, false>(p, nl, terms);
+    with_viscosity<Dim, false, false>(p, nl, terms);
 }
 
 template void plain_pair_terms<2>(Particles<2>&, const NeighbourList<2>&, const PlainPairTerms<2>&);

@@ -56,8 +56,10 @@ void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials);
 // pair_forces.cpp: the plain-kernel pair terms of the step's end in one pass over the pairs,
 // any of: eq (2)'s internal force (momentum.cpp), the viscosity's Pi_ij and its heating
 // (viscosity_lanes.hpp; the heating goes to de too when viscous_heating_to_energy) and
-// eq (3)'s pair work (energy_equation.cpp). The modules of the viscosity and the energy
-// equation join the pass (effects/); the solver runs the parts that are on together.
+// eq (3)'s pair work (energy_equation.cpp), and with the force XSPH's velocity correction
+// (xsph.cpp; its sum in the scalar pass's order, so the same bits). The modules of the
+// viscosity, the energy equation and XSPH join the pass (effects/); the solver runs the parts
+// that are on together.
 template <int Dim>
 struct PlainPairTerms {
   bool momentum = false;
@@ -68,6 +70,9 @@ struct PlainPairTerms {
   const std::vector<double>* rho_start = nullptr;
   const std::vector<typename Particles<Dim>::Mat>* sigma_start = nullptr;
   bool energy_equation() const { return sigma_start != nullptr; }
+  // With XSPH (and the force): its parameters and the correction it writes.
+  const Xsph* xsph = nullptr;
+  std::vector<typename Particles<Dim>::Vec>* xsph_velocity = nullptr;
 };
 template <int Dim>
 void plain_pair_terms(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairTerms<Dim>& terms);

@@ -74,7 +74,7 @@ TEST(EffectModules, NeighbourReadsAreRegisteredFields) {
 }
 
 // The fused pair pass names its parts; the consistent momentum carries the viscosity and
-// leaves the energy equation to a pass of its own.
+// leaves the energy equation and XSPH to passes of their own.
 TEST(EffectModules, PairPassListsItsParts) {
   SimulationConfig c = everything_on(2);
   auto s = Solver::create(c);
@@ -82,9 +82,10 @@ TEST(EffectModules, PairPassListsItsParts) {
   ASSERT_GE(pair, 0);
   const StageInfo info = s->stages()[static_cast<std::size_t>(pair)];
   EXPECT_EQ(info.name, "pair_forces");
-  EXPECT_EQ(info.parts, (std::vector<std::string>{"momentum", "artificial_viscosity", "energy_equation"}));
+  EXPECT_EQ(info.parts, (std::vector<std::string>{"momentum", "artificial_viscosity", "energy_equation", "xsph"}));
   EXPECT_EQ(s->stage_of("artificial_viscosity"), pair);
   EXPECT_EQ(s->stage_of("energy_equation"), pair);
+  EXPECT_EQ(s->stage_of("xsph"), pair);
 
   c.effects.correction->consistent_momentum = true;
   s = Solver::create(c);
@@ -95,6 +96,7 @@ TEST(EffectModules, PairPassListsItsParts) {
   EXPECT_EQ(carried.parts, (std::vector<std::string>{"momentum", "artificial_viscosity"}));
   EXPECT_EQ(s->stage_of("artificial_viscosity"), consistent);
   EXPECT_LT(consistent, s->stage_of("energy_equation"));
+  EXPECT_LT(consistent, s->stage_of("xsph"));
   for (const char* field : {"correction", "v", "c", "L"})  // what the halo sends before it
     EXPECT_NE(std::find(carried.neighbour_reads.begin(), carried.neighbour_reads.end(), field),
               carried.neighbour_reads.end()) << field;

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 namespace anvil {
 namespace {
@@ -172,6 +173,81 @@ TEST(Xsph, MatchesAllPairsAndConservesDriftMomentum2D) {
 TEST(Xsph, MatchesAllPairsAndConservesDriftMomentum3D) {
   matches_all_pairs_and_conserves_drift_momentum<3>();
 }
+
+// With the plain-kernel force XSPH joins that pass over the pairs (pair_forces.cpp): its
+// correction must have the bits of its own pass (xsph()), and the force and the viscosity's
+// terms those of the pass without it, for both kernels, with the viscosity (whose gathers
+// the pass shares) and without, from a list that stores its pairs and from one that
+// evaluates them in the pass.
+template <int Dim>
+Particles<Dim> moving_state(unsigned seed) {
+  auto p = lattice<Dim>(0.25, seed);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  p.c.assign(p.size(), 0.0);
+  test::viscous_heating(p).assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.m[i] *= 1.0 + 0.3 * u(rng);
+    p.rho[i] = 7850.0 * (1.0 + 0.05 * u(rng));
+    p.h[i] *= 1.0 + 0.1 * u(rng);
+    p.p[i] = 1e9 * u(rng);
+    p.c[i] = 5000.0 * (1.0 + 0.1 * u(rng));
+    for (int d = 0; d < Dim; ++d) p.v[i][d] = 100.0 * u(rng);
+    for (int k = 0; k < 9; ++k) p.S[i](k / 3, k % 3) = 1e8 * u(rng);
+    for (int k = 0; k < Dim * Dim; ++k) p.L[i](k / Dim, k % Dim) = 1e5 * u(rng);
+  }
+  return p;
+}
+
+template <int Dim>
+void joins_the_force_pass_bit_for_bit() {
+  const Xsph params{0.3};
+  ArtificialViscosity av;
+  av.compression_switch = true;
+  for (const KernelType kernel : {KernelType::cubic_spline, KernelType::wendland_c2})
+    for (const bool viscous : {false, true})
+      for (const bool store : {true, false}) {
+        SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(kernel) << ", viscosity " << viscous
+                                        << ", pairs stored " << store);
+        auto joined = moving_state<Dim>(3);
+        auto alone = moving_state<Dim>(3);
+        NeighbourList<Dim> nl;
+        nl.store_pairs = store;
+        nl.build(joined.x, joined.h, joined.owned, 2.0);
+        nl.evaluate_kernel(joined.x, joined.h, kernel);
+        PlainPairTerms<Dim> with{.momentum = true};
+        PlainPairTerms<Dim> without{.momentum = true};
+        if (viscous) {
+          with.viscosity = without.viscosity = &av;
+          with.viscous_heating = &test::viscous_heating(joined);
+          without.viscous_heating = &test::viscous_heating(alone);
+        }
+        with.xsph = &params;
+        with.xsph_velocity = &test::xsph_velocity(joined);
+        plain_pair_terms(joined, nl, with);
+        plain_pair_terms(alone, nl, without);
+        xsph(alone, nl, params, test::xsph_velocity(alone));
+        std::size_t drifting = 0;
+        for (std::size_t i = 0; i < joined.owned; ++i) {
+          for (int d = 0; d < Dim; ++d) {
+            ASSERT_EQ(test::xsph_velocity(joined)[i][d], test::xsph_velocity(alone)[i][d]) << i;
+            ASSERT_EQ(joined.a[i][d], alone.a[i][d]) << i;
+          }
+          ASSERT_EQ(test::viscous_heating(joined)[i], test::viscous_heating(alone)[i]) << i;
+          drifting += test::xsph_velocity(joined)[i].norm() > 0.0;
+        }
+        EXPECT_EQ(drifting, joined.owned);  // random velocities: every particle drifts
+      }
+  // XSPH joins the pass only with the force, and only with its array.
+  auto p = moving_state<Dim>(3);
+  const auto nl = test::neighbours(p);
+  EXPECT_THROW(plain_pair_terms(p, nl, PlainPairTerms<Dim>{.momentum = true, .xsph = &params}), std::logic_error);
+  EXPECT_THROW(plain_pair_terms(p, nl, PlainPairTerms<Dim>{.xsph = &params, .xsph_velocity = &test::xsph_velocity(p)}),
+               std::logic_error);
+}
+
+TEST(Xsph, JoinsTheForcePassBitForBit2D) { joins_the_force_pass_bit_for_bit<2>(); }
+TEST(Xsph, JoinsTheForcePassBitForBit3D) { joins_the_force_pass_bit_for_bit<3>(); }
 
 }  // namespace
 }  // namespace anvil

@@ -1,4 +1,7 @@
 // XSPH (xsph.cpp): the velocity correction the next drift adds (integrator.cpp). Owns it.
+// With the plain-kernel force it joins that pass over the pairs (pair_forces.cpp, the same
+// bits): v, m and rho do not change between the force and the drift velocity's place; with
+// the consistent force it runs in a pass of its own.
 
 #include "anvil/effects/effect.hpp"
 #include "anvil/rules.hpp"
@@ -18,6 +21,12 @@ class XsphModule final : public Effect<Dim> {
   std::string name() const override { return "xsph"; }
   void add_stages(StagePlan<Dim>& plan) override {
     plan.drift_velocity = &velocity_;
+    if (!consistent_momentum(s_.config)) {
+      plan.pair.xsph = &params_;
+      plan.pair.xsph_velocity = &velocity_;
+      plan.join_pair_pass("xsph", {"v", "m", "rho"});
+      return;
+    }
     plan.add({"xsph", {}, Place::drift_velocity, true, {"v", "m", "rho"}},
              [this] { xsph(s_.p, s_.nl, params_, velocity_); });
   }
