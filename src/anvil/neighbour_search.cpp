@@ -365,6 +365,13 @@ void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const
 }
 
 template <int Dim>
+void NeighbourList<Dim>::release_pairs() {
+  release(j);
+  release(w);
+  release(f);
+}
+
+template <int Dim>
 std::vector<std::uint32_t> NeighbourList<Dim>::pair_counts() const {
   if (store_pairs) return count;
   const std::size_t owned = offset.empty() ? 0 : offset.size() - 1;

@@ -112,6 +112,10 @@ struct NeighbourList {
   // Keeps the candidates within support at the positions x and fills w and f with the
   // chosen kernel (dispatched once, outside the pair loop).
   void evaluate_kernel(std::span<const Vec> x, std::span<const double> h, KernelType kernel);
+  // Frees the pairs evaluate_kernel() stored (j, w and f; the candidates and the counts
+  // stay): a caller that holds much else for a while between steps gives that room back,
+  // the next evaluate_kernel() filling them anew. Until then no pass may read the pairs.
+  void release_pairs();
   // The particles in cell order (cells of the edge build() would use, x fastest), each
   // cell's particles in the order's key: what the solver reorders the particles by.
   std::vector<std::uint32_t> cell_order(std::span<const Vec> x, std::span<const double> h,

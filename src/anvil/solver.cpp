@@ -58,6 +58,12 @@ class SphSolver final : public Solver {
       : cfg_(config), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
     nl_.store_pairs = cfg_.store_pairs;
     allocate_core();
+    // The particles are placed: the copy of the bodies' positions and volumes is not needed
+    // again (the caller's configuration keeps its own).
+    for (auto& b : cfg_.bodies) {
+      std::vector<Vec3>().swap(b.positions);
+      std::vector<double>().swap(b.volumes);
+    }
     if (comm_.distributed()) {
       halo_ = std::make_unique<parallel::Halo<Dim>>(comm_, p_, rk_);
       state_.exchange = [this](const std::vector<std::string>& names) { halo_->update(names); };
@@ -124,27 +130,32 @@ class SphSolver final : public Solver {
   }
   // This rank's particles in the order of their ids (one process: the scene's order).
   std::vector<FieldView> owned_fields() const override {
-    if (id_order_.size() != p_.owned) id_order_.resize(p_.owned);
-    if (!comm_.distributed()) {  // the ids are 0 .. n-1: each particle's place is its id
-      for (std::size_t i = 0; i < p_.owned; ++i) id_order_[static_cast<std::size_t>(p_.id[i])] = static_cast<std::uint32_t>(i);
-    } else {
-      std::iota(id_order_.begin(), id_order_.end(), std::uint32_t{0});
-      std::sort(id_order_.begin(), id_order_.end(), [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
-    }
+    order_by_id();
     scratch_.resize(p_.outputs.size());
     std::vector<FieldView> views;
     for (std::size_t k = 0; k < p_.outputs.size(); ++k) {
-      const auto c = static_cast<std::size_t>(p_.outputs[k].components);
-      p_.outputs[k].fill(stored_order_);
-      auto& out = scratch_[k];
-      out.resize(p_.owned * c);
-      for (std::size_t to = 0; to < p_.owned; ++to) {
-        const std::size_t from = std::size_t{id_order_[to]} * c;
-        for (std::size_t q = 0; q < c; ++q) out[to * c + q] = stored_order_[from + q];
-      }
-      views.push_back({p_.outputs[k].name, p_.outputs[k].components, out});
+      fill_owned(k, stored_order_, scratch_[k]);
+      views.push_back({p_.outputs[k].name, p_.outputs[k].components, scratch_[k]});
     }
     return views;
+  }
+  void visit_stored_fields(const std::function<void(const FieldView&)>& visit,
+                           std::span<const std::string> names) const override {
+    std::vector<double> stored;  // one field's, freed on return
+    for (const auto& out : p_.outputs) {
+      if (!names.empty() && std::find(names.begin(), names.end(), out.name) == names.end()) continue;
+      out.fill(stored);
+      const std::size_t values = p_.owned * static_cast<std::size_t>(out.components);
+      if (stored.size() < values)
+        throw std::logic_error(fmt::format("output field '{}' has {} values for {} particles", out.name,
+                                           stored.size(), p_.owned));
+      visit({out.name, out.components, std::span<const double>(stored.data(), values)});
+    }
+  }
+  void release_until_next_step() override { nl_.release_pairs(); }
+  void release_field_views() const override {
+    scratch_ = {};
+    stored_order_ = {};
   }
   std::vector<std::string> warnings() const override {
     std::vector<std::string> out;
@@ -550,6 +561,28 @@ class SphSolver final : public Solver {
     return out;
   }
 
+  // id_order_[place] = the owned particle whose id comes at that place.
+  void order_by_id() const {
+    if (id_order_.size() != p_.owned) id_order_.resize(p_.owned);
+    if (!comm_.distributed()) {  // the ids are 0 .. n-1: each particle's place is its id
+      for (std::size_t i = 0; i < p_.owned; ++i) id_order_[static_cast<std::size_t>(p_.id[i])] = static_cast<std::uint32_t>(i);
+    } else {
+      std::iota(id_order_.begin(), id_order_.end(), std::uint32_t{0});
+      std::sort(id_order_.begin(), id_order_.end(), [this](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+    }
+  }
+  // Output field k of the owned particles in id_order_'s order into `out`, through `stored`
+  // (the field as the particles are stored).
+  void fill_owned(std::size_t k, std::vector<double>& stored, std::vector<double>& out) const {
+    const auto c = static_cast<std::size_t>(p_.outputs[k].components);
+    p_.outputs[k].fill(stored);
+    out.resize(p_.owned * c);
+    for (std::size_t to = 0; to < p_.owned; ++to) {
+      const std::size_t from = std::size_t{id_order_[to]} * c;
+      for (std::size_t q = 0; q < c; ++q) out[to * c + q] = stored[from + q];
+    }
+  }
+
   // The output fields of all ranks, in the scene's order, on rank 0.
   std::vector<FieldView> gathered_fields() const {
     parallel::Bytes mine;
@@ -676,7 +709,7 @@ class SphSolver final : public Solver {
   static constexpr const char* correction_fallback_entry = "solver.correction_fallback";  // effects/correction.cpp
   static constexpr double support_ =
       std::max(CubicSplineKernel<Dim>::support, WendlandC2Kernel<Dim>::support);
-  mutable std::vector<std::vector<double>> scratch_;
+  mutable std::vector<std::vector<double>> scratch_;  // fields()'s and owned_fields()' values
   mutable std::vector<double> stored_order_;  // a field before it is put in scene order
   mutable std::vector<std::uint32_t> id_order_;  // the owned particles by id
   // The Verlet skin in units of the largest h: larger means fewer builds but more candidates

@@ -120,6 +120,23 @@ class Solver {
   // The same fields of this rank's particles only, in the order of their ids (one process:
   // every particle, as fields()).
   virtual std::vector<FieldView> owned_fields() const = 0;
+  // The fields of owned_fields() (those named in `names`, or all when it is empty) one at a
+  // time, in its order of fields but with the particles in the order they are stored (which
+  // changes as the solver reorders them; the "id" field tells which of the scene's particles
+  // each is), each put in a buffer of its own just before `visit` sees it and valid during
+  // that call only: for checks that read one field at a time, holding one field's copy
+  // instead of every field's and none put in id order.
+  virtual void visit_stored_fields(const std::function<void(const FieldView&)>& visit,
+                                   std::span<const std::string> names = {}) const = 0;
+  // Frees what the views of fields() and owned_fields() point into (they are then invalid):
+  // a run calls it once a frame is written, so that no copy of the output fields stays
+  // resident between frames.
+  virtual void release_field_views() const = 0;
+  // Frees what the next step computes anew before it reads it (the neighbour pairs within
+  // support and their kernel values; with --low-memory nothing is stored to free): a run
+  // calls it before it writes a frame or a checkpoint, whose copies of the fields then take
+  // that room instead of adding to the run's peak.
+  virtual void release_until_next_step() = 0;
 
   // Bytes the solver holds between steps, by part, for the memory figures of the benchmarks:
   // "particle arrays" (every per-particle array, core and effects),

@@ -159,6 +159,7 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
       if (part == "particle arrays") s.state_bytes = static_cast<double>(bytes);
     }
     const bool timed = options.calibration_seconds > 0;
+    solver->release_until_next_step();  // as a run does before its frames
     measure_frames(file, *solver, sc.config.targets, options.frame_dir, timed ? 2 : 1, timed ? 0.2 : 0.0, s);
   }
   // The sample's peak misses what a run holds for its output at its peak: the fields copied

@@ -387,6 +387,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   }
   if (config.effects.mass_scaling && options.on_note) {
     const nlohmann::json bodies = body_summary(config, solver->owned_fields(), comm);
+    solver->release_field_views();
     if (writer)
       for (const auto& b : config.bodies)
       options.on_note(fmt::format("mass scaling to dt {:.3g} s: body '{}' +{:.4g} {} ({:.1f} % of its mass); first step {:.3g} s",
@@ -419,6 +420,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   std::set<std::string> warned;  // the effects whose warning was printed
   const auto write_output = [&] {
     guard.check(*solver);  // never a bad state into a file
+    solver->release_until_next_step();  // the frame's field copies take the pairs' room
     const auto fields = solver->owned_fields();
     const std::size_t frame = frames_written++;
     if (comm.distributed()) {
@@ -436,6 +438,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
         series->write_frame(solver->time(), fields, pressure);
       history->append(history_row(config, *solver, loop.step_penetration));
     }
+    solver->release_field_views();  // no copy of the fields stays resident between frames
     loop.step_penetration = 0;
     for (const std::string& w : solver->warnings())  // each effect's once, at its first frame
       if (warned.insert(w.substr(0, w.find(':'))).second && options.on_note && writer)
@@ -467,6 +470,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
   };
   const auto save_checkpoint = [&] {
     guard.check(*solver);  // never a bad state into a checkpoint either
+    solver->release_until_next_step();
     LoopState saved = loop;
     saved.wall_seconds += wall();
     saved.frame_times = series->frame_times();
@@ -559,7 +563,10 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
       {"bodies", nlohmann::json::object()},
       {"frames", result.frames},
   };
-  if (failure.empty()) summary["bodies"] = body_summary(config, solver->owned_fields(), comm);
+  if (failure.empty()) {
+    summary["bodies"] = body_summary(config, solver->owned_fields(), comm);
+    solver->release_field_views();
+  }
   if (comm.distributed()) {
     const Solver::Distribution d = solver->distribution();
     summary["distributed"] = {{"ranks", d.ranks},

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace anvil::run {
 
@@ -62,52 +64,70 @@ std::string StabilityGuard::message(const Solver& solver, const std::string& wha
 }
 
 std::optional<StabilityGuard::Failure> StabilityGuard::first_failure(const Solver& solver) const {
-  const auto fields = solver.owned_fields();
-  const FieldView* position = nullptr;
-  const FieldView* body = nullptr;
-  const FieldView* id = nullptr;
-  for (const auto& f : fields) {
-    if (f.name == "position") position = &f;
-    if (f.name == "body") body = &f;
-    if (f.name == "id") id = &f;
-  }
-  // Particle i of this rank's fields is the scene's particle id[i].
-  const auto scene_index = [&](std::size_t i) {
-    return id && i < id->values.size() ? static_cast<std::uint64_t>(id->values[i]) : std::uint64_t{i};
-  };
-  const auto where = [&](std::size_t i) {
-    std::string text = fmt::format("particle {}", scene_index(i));
-    if (body && i < body->values.size()) {
-      const auto b = static_cast<std::size_t>(body->values[i]);
-      if (b < config_.bodies.size()) text += fmt::format(" of body '{}'", config_.bodies[b].name);
-    }
-    if (position && 3 * i + 2 < position->values.size())
-      text += fmt::format(" at ({:.6g}, {:.6g}, {:.6g}) m", position->values[3 * i],
-                          position->values[3 * i + 1], position->values[3 * i + 2]);
-    return text;
+  // One field at a time, the particles as the solver stores them (Solver::visit_stored_fields):
+  // the check holds one field's copy and the bodies and ids, and puts nothing in id order.
+  std::vector<double> body, id;
+  const std::string body_and_id[] = {"body", "id"};
+  solver.visit_stored_fields(
+      [&](const FieldView& f) { (f.name == "body" ? body : id).assign(f.values.begin(), f.values.end()); },
+      body_and_id);
+  // Stored particle s is the scene's particle id[s].
+  const auto scene_index = [&](std::size_t s) {
+    return s < id.size() ? static_cast<std::uint64_t>(id[s]) : std::uint64_t{s};
   };
   // The order: field, then its test (finiteness 0, density 1), then the particle's id.
-  const auto order = [&](std::size_t field, std::uint64_t test, std::size_t i) {
-    return (std::uint64_t{field} << 48) | (test << 47) | scene_index(i);
+  const auto order = [&](std::size_t field, std::uint64_t test, std::size_t s) {
+    return (std::uint64_t{field} << 48) | (test << 47) | scene_index(s);
   };
-  for (std::size_t k = 0; k < fields.size(); ++k) {
-    const FieldView& f = fields[k];
+  struct Found {
+    std::uint64_t order;
+    std::size_t particle;  // stored index
+    std::string what;      // the message, without where the particle is
+    bool band;             // the density band's (which names the band after the particle)
+  };
+  std::optional<Found> found;
+  // Within a field, the failing particle of smallest id: the first in the scene's order.
+  const auto take = [&](std::uint64_t o, std::size_t s, const auto& what, bool band) {
+    if (!found || o < found->order) found = Found{o, s, what(), band};
+  };
+  std::size_t k = 0;
+  solver.visit_stored_fields([&](const FieldView& f) {
+    const std::size_t field = k++;
+    if (found) return;  // a failure of an earlier field comes first
     const auto c = static_cast<std::size_t>(f.components);
-    for (std::size_t v = 0; v < f.values.size(); ++v)
-      if (!std::isfinite(f.values[v]))
-        return Failure{order(k, 0, v / c), fmt::format("{} is {} for {}", f.name, f.values[v], where(v / c))};
-    if (f.name == "density" && body) {
-      for (std::size_t i = 0; i < f.values.size(); ++i) {
-        const double ratio = f.values[i] / reference_density_[static_cast<std::size_t>(body->values[i])];
-        if (ratio < settings_.density_low || ratio > settings_.density_high)
-          return Failure{order(k, 1, i),
-                         fmt::format("density is {:.4g} times the material's reference density for {} "
-                                     "(allowed band [{}, {}])",
-                                     ratio, where(i), settings_.density_low, settings_.density_high)};
-      }
+    for (std::size_t s = 0; s * c < f.values.size(); ++s)
+      for (std::size_t q = 0; q < c; ++q)
+        if (const double v = f.values[s * c + q]; !std::isfinite(v)) {
+          take(order(field, 0, s), s, [&] { return fmt::format("{} is {}", f.name, v); }, false);
+          break;
+        }
+    if (found || f.name != "density" || body.empty()) return;
+    for (std::size_t s = 0; s < f.values.size(); ++s) {
+      const double ratio = f.values[s] / reference_density_[static_cast<std::size_t>(body[s])];
+      if (ratio < settings_.density_low || ratio > settings_.density_high)
+        take(order(field, 1, s), s,
+             [&] { return fmt::format("density is {:.4g} times the material's reference density", ratio); }, true);
     }
+  });
+  if (!found) return std::nullopt;
+  // Where the particle is: its position read only now, for the message.
+  const std::size_t s = found->particle;
+  std::string where = fmt::format("particle {}", scene_index(s));
+  if (s < body.size()) {
+    const auto b = static_cast<std::size_t>(body[s]);
+    if (b < config_.bodies.size()) where += fmt::format(" of body '{}'", config_.bodies[b].name);
   }
-  return std::nullopt;
+  const std::string position[] = {"position"};
+  solver.visit_stored_fields(
+      [&](const FieldView& f) {
+        if (3 * s + 2 < f.values.size())
+          where += fmt::format(" at ({:.6g}, {:.6g}, {:.6g}) m", f.values[3 * s], f.values[3 * s + 1],
+                               f.values[3 * s + 2]);
+      },
+      position);
+  return Failure{found->order, found->band ? fmt::format("{} for {} (allowed band [{}, {}])", found->what, where,
+                                                         settings_.density_low, settings_.density_high)
+                                           : fmt::format("{} for {}", found->what, where)};
 }
 
 }  // namespace anvil::run
