@@ -39,6 +39,15 @@ void release(std::vector<T>& a) {
   std::vector<T>().swap(a);
 }
 
+// a.resize(n), to exactly n when it grows past its capacity (a resize grows the capacity
+// geometrically: a list of a few more candidates than the last would hold up to twice its
+// slots).
+template <class T>
+void resize_exactly(std::vector<T>& a, std::size_t n) {
+  if (n > a.capacity()) release(a);
+  a.resize(n);
+}
+
 // Hands the whole pages within [begin, end) back to the system (their contents are not read
 // again): the memory of an array already copied, before the array itself is freed.
 void discard(const void* begin, const void* end) {
@@ -329,10 +338,10 @@ namespace {
 template <int Dim, class Kernel>
 void fill_kernel(NeighbourList<Dim>& nl) {
   const std::size_t owned = nl.offset.size() - 1;
-  nl.j.resize(nl.candidate.size());
-  nl.w.resize(nl.candidate.size());
-  nl.f.resize(nl.candidate.size());
-  nl.count.resize(owned);
+  resize_exactly(nl.j, nl.candidate.size());
+  resize_exactly(nl.w, nl.candidate.size());
+  resize_exactly(nl.f, nl.candidate.size());
+  resize_exactly(nl.count, owned);
   for_each_particle(owned, [&](std::size_t i) ANVIL_INLINE {
     const std::size_t first = nl.offset[i];
     nl.count[i] = static_cast<std::uint32_t>(pair_detail::evaluate_particle<Dim, Kernel>(
