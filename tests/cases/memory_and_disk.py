@@ -84,11 +84,10 @@ for command in (["check"], ["run", "--out", work / "big_run"], ["estimate", "--j
           f"{name} prints one line: needed, available, what to do")
     if refusal:
         needed, per_particle, factor, then = map(float, line.fullmatch(refusal[0]).groups())
-        # 1.63 kB per particle measured for 1e6 particles of the benchmarks' 2-D scene, of the
-        # same physics as this one, built and stepped once (tests/bench/results.md), and twice
-        # its raw output fields (about 0.27 kB) for the copies a run holds for its output:
-        # 2.17 kB; the sample's within 25 %.
-        check(2.17 * 0.75 < per_particle < 2.17 * 1.25, f"{name}: {per_particle} kB per particle (2.17)")
+        # 1.72 kB per particle measured: the peak resident memory of runs of this scene at
+        # 1.08e5 and 4.32e5 particles (245 and 803 MB, docs/performance.md, Memory
+        # prediction), their difference over the particles'; the sample's within 25 %.
+        check(1.72 * 0.75 < per_particle < 1.72 * 1.25, f"{name}: {per_particle} kB per particle (1.72)")
         check(abs(needed - 1.92e7 * per_particle * 1e3 / 1e9) < 0.05 * needed, f"{name}: needed = particles x bytes")
         check(then < 8.0, f"{name}: the suggested --spacing-factor {factor} fits 8 GB ({then} GB)")
     check(peak < 400, f"{name} placed no particle: {peak:.0f} MB resident at its peak")

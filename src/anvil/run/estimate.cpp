@@ -162,12 +162,14 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
     solver->release_until_next_step();  // as a run does before its frames
     measure_frames(file, *solver, sc.config.targets, options.frame_dir, timed ? 2 : 1, timed ? 0.2 : 0.0, s);
   }
-  // The sample's peak misses what a run holds for its output at its peak: the fields copied
-  // for the state guard and the frames (the solver's output scratch) and into VTK's arrays,
-  // about twice the raw particle fields. (Without this term the prediction falls 16 % under
-  // the peak of case 3.1 at 4.3e5 particles, 38 % under with --low-memory; docs/performance.md,
-  // Memory prediction.) A rebuild of the neighbour lists later in the run peaks no higher than
-  // the first build (the old candidates are freed first, neighbour_search.cpp).
+  // The samples' peaks fall short of a run's by a share that grows with the particles: a run
+  // holds its frames' field copies only while it writes them, in the room of the pairs it
+  // frees for them (run.cpp), and its lists grow to exactly their candidates, yet without a
+  // margin the prediction falls 22 % under the peak of case 3.1 at 4.3e5 particles and 14 %
+  // under the copper Taylor bar at 1.1e4 (docs/performance.md, Memory prediction). The margin
+  // is twice the sample's raw particle fields, which keeps the table's runs within -10 % and
+  // +21 %. A rebuild of the neighbour lists later in the run peaks no higher than the first
+  // build (the old candidates are freed first, neighbour_search.cpp).
   s.peak_bytes = peak_resident_bytes() + 2.0 * s.raw_particle_frame_bytes;
   return s;
 }
