@@ -123,9 +123,9 @@ class Solver {
   // The fields of owned_fields() (those named in `names`, or all when it is empty) one at a
   // time, in its order of fields but with the particles in the order they are stored (which
   // changes as the solver reorders them; the "id" field tells which of the scene's particles
-  // each is), each put in a buffer of its own just before `visit` sees it and valid during
-  // that call only: for checks that read one field at a time, holding one field's copy
-  // instead of every field's and none put in id order.
+  // each is), each put in one buffer (freed on return) just before `visit` sees it and valid
+  // during that call only: for checks that read one field at a time, holding one field's
+  // copy instead of every field's and none put in id order.
   virtual void visit_stored_fields(const std::function<void(const FieldView&)>& visit,
                                    std::span<const std::string> names = {}) const = 0;
   // Frees what the views of fields() and owned_fields() point into (they are then invalid):
