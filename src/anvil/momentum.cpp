@@ -38,7 +38,7 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
   // arithmetic of Particles::total_stress, so the same bits, without an array of it).
   const std::vector<double> volume = volumes(p);
   const double* xs = p.x.data()->data();
-  const double* ss = p.S.data()->data();  // 3x3 in both dimensions, column-major
+  const double* ss = p.S.data()->data();  // StressComponents: stress_index(a, b)
   const double* bs = rk.b.data()->data();
   const double* dAs = rk.dA.data()->data();
   const double* dbs = rk.db.data()->data();
@@ -79,10 +79,12 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
         gji[a] = t * w + Cf * xji[a];
       }
       const D4 Vj = where(bl.valid, gather(volume.data(), bl.j));
-      // S_j's (a, b) at b * 3 + a; sigma_j(a, b) = S_j(a, b) - p_j I(a, b), I(a, b) = 1 or 0.
-      const auto Sj = gather_rows<(Dim - 1) * 3 + Dim>(ss, bl.j, 9);
+      // sigma_j(a, b) = S_j(a, b) - p_j I(a, b), I(a, b) = 1 or 0; the in-plane components of
+      // S_j come first (2-D: xx, yy, xy of four).
+      constexpr int in_plane = Dim == 2 ? 3 : 6, stored = Particles<Dim>::Stress::SizeAtCompileTime;
+      const auto Sj = gather_rows<in_plane>(ss, bl.j, stored);
       const D4 pj = gather(p.p.data(), bl.j);
-      const auto sigma_j = [&](int a, int b) { return Sj[b * 3 + a] - pj * (a == b ? 1.0 : 0.0); };
+      const auto sigma_j = [&](int a, int b) { return Sj[stress_index<Dim>(a, b)] - pj * (a == b ? 1.0 : 0.0); };
       for (int a = 0; a < Dim; ++a) {
         D4 si = sigma_i(a, 0) * gij[0];
         D4 sj = sigma_j(a, 0) * gji[0];

@@ -273,6 +273,8 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
     }
     release(buffers[t]);
   }
+  // The cell list is the build's alone: the passes between builds need none of it.
+  release(cell_start_), release(sorted_), release(cell_of_), release(sorted_x_), release(sorted_h_);
 }
 
 template <int Dim>

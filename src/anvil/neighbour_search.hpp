@@ -136,7 +136,7 @@ struct NeighbourList {
            const Ordering& ordering);
   // Room to reserve for the candidates of the first `owned` of x (binned into g).
   std::size_t candidate_room(const Grid& g, std::span<const Vec> x, std::size_t owned) const;
-  // Cell list scratch, kept to avoid reallocating every build.
+  // The cell list of a build or cell_order(), freed when build() ends.
   std::vector<std::uint32_t> cell_start_, sorted_;
   std::vector<std::size_t> cell_of_;
   std::vector<Vec> sorted_x_;     // positions and smoothing lengths in cell order: the

@@ -25,6 +25,44 @@ namespace anvil {
 
 using Mat3 = Eigen::Matrix3d;
 
+// The deviatoric stress as the particles store it. S is symmetric and, in plane strain,
+// S_xz = S_yz = 0, so only its independent components are kept: (xx, yy, xy, zz) in 2-D and
+// (xx, yy, zz, xy, yz, xz) in 3-D. stress_matrix() and stress_components() convert; a pass
+// that reads S per neighbour indexes the components (stress_index).
+template <int Dim>
+using StressComponents = Eigen::Matrix<double, Dim == 2 ? 4 : 6, 1>;
+
+// Where S(a, b), a and b < Dim, sits among the components.
+template <int Dim>
+constexpr int stress_index(int a, int b) {
+  if (a == b) return a;
+  if constexpr (Dim == 2) return 2;
+  return a + b == 1 ? 3 : (a + b == 3 ? 4 : 5);  // xy, yz, xz
+}
+
+template <int Dim>
+inline Mat3 stress_matrix(const StressComponents<Dim>& s) {
+  Mat3 S;
+  if constexpr (Dim == 2)
+    S << s[0], s[2], 0.0, s[2], s[1], 0.0, 0.0, 0.0, s[3];
+  else
+    S << s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2];
+  return S;
+}
+
+// The components of a symmetric S, from its upper triangle. (A rate formed as a 3x3 product,
+// the Jaumann rate's S Omega^T + Omega S, may differ between its triangles in the last bit;
+// the stress keeps one value for both.)
+template <int Dim>
+inline StressComponents<Dim> stress_components(const Mat3& S) {
+  StressComponents<Dim> s;
+  if constexpr (Dim == 2)
+    s << S(0, 0), S(1, 1), S(0, 1), S(2, 2);
+  else
+    s << S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(1, 2), S(0, 2);
+  return s;
+}
+
 // Whether a pass over n particles should fork threads: a pass over a few thousand particles
 // takes microseconds, less than waking a team (far less on a loaded machine, where the
 // waiting threads spin), so small scenes and unit tests run serially.
@@ -35,6 +73,7 @@ struct Particles {
   static_assert(Dim == 2 || Dim == 3, "particles live in 2-D or 3-D");
   using Vec = Eigen::Matrix<double, Dim, 1>;
   using Mat = Eigen::Matrix<double, Dim, Dim>;
+  using Stress = StressComponents<Dim>;
 
   struct BodyRange {
     std::size_t begin, end;
@@ -58,7 +97,7 @@ struct Particles {
   std::vector<Vec> x, v, x0;    // position, velocity, initial position
   std::vector<double> m;        // mass
   std::vector<double> rho, e;   // density, specific internal energy
-  std::vector<Mat3> S;          // deviatoric stress; 3x3 also in 2-D (plane strain carries S_zz)
+  std::vector<Stress> S;        // deviatoric stress (StressComponents: plane strain carries S_zz)
   std::vector<double> h;        // smoothing length
   std::vector<double> spacing;  // initial particle spacing
   std::vector<int> body;        // body index
@@ -75,7 +114,7 @@ struct Particles {
   // ---- rates ----
   std::vector<Vec> a;
   std::vector<double> drho, de;
-  std::vector<Mat3> dS;
+  std::vector<Stress> dS;
   // The arrays the effects own, by name (fields.hpp): an effect's arrays live there only;
   // its module registers them and its passes are handed them.
   FieldRegistry<Dim> fields;
@@ -84,7 +123,7 @@ struct Particles {
   void allocate(std::size_t n) {
     for (auto* f : {&x, &v, &x0, &a}) f->assign(n, Vec::Zero());
     for (auto* f : {&m, &rho, &e, &h, &spacing, &p, &c, &drho, &de}) f->assign(n, 0.0);
-    for (auto* f : {&S, &dS}) f->assign(n, Mat3::Zero());
+    for (auto* f : {&S, &dS}) f->assign(n, Stress::Zero());
     L.assign(n, Mat::Zero());
     body.assign(n, 0);
     id.assign(n, 0);
@@ -116,7 +155,7 @@ struct Particles {
   // The total stress in the body's plane, sigma = S - p I (S's Dim x Dim block; plane strain
   // keeps S_zz out of the forces).
   Mat total_stress(std::size_t i) const {
-    return S[i].template topLeftCorner<Dim, Dim>() - this->p[i] * Mat::Identity();
+    return stress_matrix<Dim>(S[i]).template topLeftCorner<Dim, Dim>() - this->p[i] * Mat::Identity();
   }
 
   // Bytes held by the per-particle arrays (their capacity), for the memory figures.

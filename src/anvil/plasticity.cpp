@@ -23,7 +23,9 @@ double return_map(Particles<Dim>& p, const std::vector<Material>& materials, dou
     for (std::size_t i = body.begin; i < body.end; ++i) {
       const FlowState state{plastic.strain[i], plastic.strain_rate[i],
                             temperature ? (*temperature)[i] : mat.initial_temperature};
-      const double dep = anvil::return_map(model, p.S[i], mat.shear_modulus, state, dt);
+      Mat3 S = stress_matrix<Dim>(p.S[i]);
+      const double dep = anvil::return_map(model, S, mat.shear_modulus, state, dt);
+      p.S[i] = stress_components<Dim>(S);
       plastic.strain[i] += dep;
       plastic.strain_rate[i] = dt > 0.0 ? dep / dt : 0.0;
       // The work at the stress the return landed on (for Johnson-Cook the flow stress at

@@ -54,12 +54,11 @@ void check(const SimulationConfig& c) {
 template <int Dim>
 class SphSolver final : public Solver {
  public:
-  explicit SphSolver(const SimulationConfig& config)
-      : cfg_(config), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
+  explicit SphSolver(SimulationConfig config)
+      : cfg_(std::move(config)), comm_(parallel::world()), state_(cfg_, p_, nl_, rk_) {
     nl_.store_pairs = cfg_.store_pairs;
     allocate_core();
-    // The particles are placed: the copy of the bodies' positions and volumes is not needed
-    // again (the caller's configuration keeps its own).
+    // The particles are placed: the bodies' positions and volumes are not needed again.
     for (auto& b : cfg_.bodies) {
       std::vector<Vec3>().swap(b.positions);
       std::vector<double>().swap(b.volumes);
@@ -291,12 +290,12 @@ class SphSolver final : public Solver {
     p.add_output("pressure", p.p);
     p.add_output("von_mises", 1, [this](std::vector<double>& out) {
       out.resize(p_.owned);
-      for (std::size_t i = 0; i < p_.owned; ++i) out[i] = von_mises(p_.S[i]);
+      for (std::size_t i = 0; i < p_.owned; ++i) out[i] = von_mises(stress_matrix<Dim>(p_.S[i]));
     });
     p.add_output("stress", 9, [this](std::vector<double>& out) {  // total: S - p I
       out.resize(9 * p_.owned);
       for (std::size_t i = 0; i < p_.owned; ++i) {
-        const Mat3 sigma = p_.S[i] - p_.p[i] * Mat3::Identity();
+        const Mat3 sigma = stress_matrix<Dim>(p_.S[i]) - p_.p[i] * Mat3::Identity();
         for (int k = 0; k < 9; ++k) out[9 * i + k] = sigma(k / 3, k % 3);
       }
     });
@@ -731,10 +730,10 @@ int Solver::stage_of(std::string_view part) const {
   return -1;
 }
 
-std::unique_ptr<Solver> Solver::create(const SimulationConfig& config) {
+std::unique_ptr<Solver> Solver::create(SimulationConfig config) {
   check(config);
-  if (config.dimension == 2) return std::make_unique<SphSolver<2>>(config);
-  return std::make_unique<SphSolver<3>>(config);
+  if (config.dimension == 2) return std::make_unique<SphSolver<2>>(std::move(config));
+  return std::make_unique<SphSolver<3>>(std::move(config));
 }
 
 }  // namespace anvil

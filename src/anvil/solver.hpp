@@ -82,7 +82,9 @@ struct StageInfo {
 class Solver {
  public:
   virtual ~Solver() = default;
-  static std::unique_ptr<Solver> create(const SimulationConfig& config);
+  // The solver keeps its own configuration: a caller that needs the scene's particle clouds
+  // no more moves it in, so that they are not held twice while the solver is set up.
+  static std::unique_ptr<Solver> create(SimulationConfig config);
 
   virtual void step() = 0;  // one explicit time step
   virtual double time() const = 0;

@@ -11,7 +11,7 @@ void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials) {
     const double G = materials[static_cast<std::size_t>(body.material)].shear_modulus;
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
     for (std::size_t i = body.begin; i < body.end; ++i)
-      p.dS[i] = jaumann_rate(p.S[i], p.strain_rate(i), p.spin(i), G);
+      p.dS[i] = stress_components<Dim>(jaumann_rate(stress_matrix<Dim>(p.S[i]), p.strain_rate(i), p.spin(i), G));
   }
 }
 

@@ -128,9 +128,9 @@ std::unique_ptr<anvil::Solver> make_solver(int dim, double n, Scheme scheme = Sc
   const auto path = std::filesystem::temp_directory_path() /
                     fmt::format("anvil_scene_bench_{}.yaml", ::getpid());
   std::ofstream(path) << scene_text(dim, n, scheme);
-  const anvil::scene::Scene scene = load(path);
+  anvil::scene::Scene scene = load(path);
   std::filesystem::remove(path);
-  return anvil::Solver::create(scene.config);
+  return anvil::Solver::create(std::move(scene.config));
 }
 
 double peak_rss_bytes() {

@@ -6,6 +6,7 @@ anvil_add_test(solver_rk_correction_test SOURCES rk_correction_test.cpp LIBS anv
 anvil_add_test(solver_boundary_detection_test SOURCES boundary_detection_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_penalty_contact_test SOURCES penalty_contact_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_objectivity_test SOURCES objectivity_test.cpp LIBS anvil::solver)
+anvil_add_test(solver_stress_storage_test SOURCES stress_storage_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_energy_equation_test SOURCES energy_equation_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_artificial_viscosity_test SOURCES artificial_viscosity_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_end_to_end_test SOURCES end_to_end_test.cpp LIBS anvil::solver)

@@ -35,7 +35,7 @@ Particles<Dim> particles_at(const std::vector<Vec3>& x) {
 template <int Dim>
 void set_stress(Particles<Dim>& p, std::size_t i, const typename Particles<Dim>::Mat& sigma) {
   p.p[i] = -sigma.trace() / Dim;
-  p.S[i] = embed<Dim>(sigma + p.p[i] * Particles<Dim>::Mat::Identity());
+  p.S[i] = stress_components<Dim>(embed<Dim>(sigma + p.p[i] * Particles<Dim>::Mat::Identity()));
 }
 
 // The rotation of the principal axes: 30 degrees in 2-D, 0.7 rad about (1, 2, 3) in 3-D.

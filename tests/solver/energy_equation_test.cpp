@@ -31,14 +31,15 @@ Particles<Dim> random_state(unsigned seed) {
     p.p[i] = 1e9 * u(rng);
     Mat3 a;
     for (int k = 0; k < 9; ++k) a(k / 3, k % 3) = 5e8 * u(rng);
-    p.S[i] = a + a.transpose();
-    p.S[i] -= p.S[i].trace() / 3.0 * Mat3::Identity();
+    Mat3 S = a + a.transpose();
+    if constexpr (Dim == 2) S(0, 2) = S(2, 0) = S(1, 2) = S(2, 1) = 0.0;  // plane strain
+    S -= S.trace() / 3.0 * Mat3::Identity();
+    p.S[i] = stress_components<Dim>(S);
   }
-  using Mat = typename Particles<Dim>::Mat;
   test::sigma_start(p).resize(p.size());
   test::rho_start(p) = p.rho;
   for (std::size_t i = 0; i < p.size(); ++i)
-    test::sigma_start(p)[i] = p.S[i].template topLeftCorner<Dim, Dim>() - p.p[i] * Mat::Identity();
+    test::sigma_start(p)[i] = p.total_stress(i);
   return p;
 }
 

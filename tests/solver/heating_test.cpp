@@ -106,7 +106,7 @@ TEST(Heating, HeatIsTaylorQuinneyShareOfThePlasticWork) {
   }
   const double Y0 = std::get<PerfectPlasticStrength>(mats[0].strength).yield_stress;
   const Mat3 uniaxial = Eigen::Vector3d(2.0 / 3.0, -1.0 / 3.0, -1.0 / 3.0).asDiagonal();
-  for (std::size_t i = 0; i < p.size(); ++i) p.S[i] = 1.5 * Y0 * uniaxial;  // sigma_eq 900 MPa
+  for (std::size_t i = 0; i < p.size(); ++i) p.S[i] = stress_components<2>(1.5 * Y0 * uniaxial);  // sigma_eq 900 MPa
   const auto before = test::temperature(p);
   const double dt = 1e-8;
   const double work = return_map(p, mats, dt, test::plastic_fields(p), &test::temperature(p));

@@ -119,6 +119,11 @@ void evaluated_pairs_are_the_stored(unsigned seed, bool uniform_h, KernelType ke
   EXPECT_GT(total, 10 * n);
   EXPECT_EQ(stored.w_self, evaluated.w_self);
   EXPECT_LT(5 * evaluated.slot_bytes(), stored.slot_bytes());
+  // Between builds the list holds its offsets, counts and self terms, no cell list.
+  for (const auto* nl : {&stored, &evaluated})
+    EXPECT_EQ(nl->other_bytes(), nl->offset.capacity() * sizeof(std::size_t) +
+                                     nl->count.capacity() * sizeof(std::uint32_t) +
+                                     nl->w_self.capacity() * sizeof(double));
 }
 
 TEST(NeighbourSearch, EvaluatedPairsAreTheStored2D) {

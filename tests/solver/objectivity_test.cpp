@@ -62,13 +62,13 @@ TEST(Objectivity, RigidRotationKeepsStressInvariants) {
   Disc d = make_disc(0.1, 1.0);
   Mat3 S0;
   S0 << 100e6, 40e6, 0, 40e6, -30e6, 0, 0, 0, -70e6;  // traceless, S_zz carried
-  d.p.S.assign(d.p.owned, S0);
+  d.p.S.assign(d.p.owned, stress_components<2>(S0));
   const double omega = 1000.0;                     // rad/s
   const double quarter = 0.5 * M_PI / omega;
   const int steps = 200;                           // omega dt = 7.9e-3
   const double dt = quarter / steps;
   // Heun (the solver's rule for S): trapezoid with an Euler-predicted end state.
-  std::vector<Mat3> S_start, rate_start;
+  std::vector<Particles<2>::Stress> S_start, rate_start;
   for (int n = 0; n < steps; ++n) {
     evaluate(d, omega * n * dt, omega, mats, true);
     S_start = d.p.S;
@@ -84,8 +84,9 @@ TEST(Objectivity, RigidRotationKeepsStressInvariants) {
   double strain_rate = 0, invariant = 0, rotated = 0;
   for (std::size_t i = 0; i < d.p.owned; ++i) {
     strain_rate = std::max(strain_rate, d.p.strain_rate(i).norm() / omega);
-    invariant = std::max(invariant, std::abs(von_mises(d.p.S[i]) / von_mises(S0) - 1.0));
-    rotated = std::max(rotated, (d.p.S[i] - expected).norm() / S0.norm());
+    const Mat3 S = stress_matrix<2>(d.p.S[i]);
+    invariant = std::max(invariant, std::abs(von_mises(S) / von_mises(S0) - 1.0));
+    rotated = std::max(rotated, (S - expected).norm() / S0.norm());
   }
   std::printf("corrected: |epsdot|/omega %.2g, von Mises drift %.2g, |S - R S0 R^T|/|S0| %.2g\n",
               strain_rate, invariant, rotated);

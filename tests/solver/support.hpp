@@ -92,8 +92,8 @@ Particles<Dim> particles_from(const std::vector<BodyParticles>& bodies,
   p.c.assign(n, 0.0);
   p.drho.assign(n, 0.0);
   p.de.assign(n, 0.0);
-  p.S.assign(n, Mat3::Zero());
-  p.dS.assign(n, Mat3::Zero());
+  p.S.assign(n, Particles<Dim>::Stress::Zero());
+  p.dS.assign(n, Particles<Dim>::Stress::Zero());
   p.L.assign(n, Particles<Dim>::Mat::Zero());
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const BodyParticles& b = bodies[k];

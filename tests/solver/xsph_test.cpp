@@ -193,7 +193,7 @@ Particles<Dim> moving_state(unsigned seed) {
     p.p[i] = 1e9 * u(rng);
     p.c[i] = 5000.0 * (1.0 + 0.1 * u(rng));
     for (int d = 0; d < Dim; ++d) p.v[i][d] = 100.0 * u(rng);
-    for (int k = 0; k < 9; ++k) p.S[i](k / 3, k % 3) = 1e8 * u(rng);
+    for (int k = 0; k < p.S[i].size(); ++k) p.S[i][k] = 1e8 * u(rng);
     for (int k = 0; k < Dim * Dim; ++k) p.L[i](k / Dim, k % Dim) = 1e5 * u(rng);
   }
   return p;

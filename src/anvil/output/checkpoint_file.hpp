@@ -34,10 +34,12 @@ namespace anvil::output {
 // Bumped whenever what a checkpoint holds changes meaning (a renamed entry, a new kind of
 // state); a checkpoint of another version is refused with a message that says so.
 //   1: the first format.
-//   2: the staggered leapfrog integrator (main fc08043): the solver's state lost v_half,
+//   2: the staggered leapfrog integrator: the solver's state lost v_half,
 //      rho_half and S_half and gained rho_start and sigma_start. Version-1 checkpoints were
 //      refused by the resolved scene's hash instead, with a message blaming a changed scene.
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+//   3: the deviatoric stress S and its rate dS hold their independent components (4 in 2-D,
+//      6 in 3-D) instead of 3x3 matrices.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 
 struct CheckpointHeader {
   std::uint32_t format_version = checkpoint_format_version;
