@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace anvil::app {
 namespace {
@@ -202,7 +203,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       return code;
     };
     try {
-      r = run::run_scene(s, options);
+      r = run::run_scene(std::move(s), options);
     } catch (const output::CheckpointError& e) {  // reading it (every rank) or writing it (rank 0)
       if (comm.root()) fmt::print(stderr, "anvil run --resume: {}\n", e.what());
       exit_code = stop_all(exit_bad_input);

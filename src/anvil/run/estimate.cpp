@@ -2,6 +2,7 @@
 
 #include "anvil/output/frame_series.hpp"
 #include "anvil/output/output_error.hpp"
+#include "anvil/run/run.hpp"
 #include "anvil/solver.hpp"
 #include "anvil/step_schedule.hpp"
 
@@ -117,14 +118,15 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
   const auto setup_start = clock::now();
   {
     scene::Scene sc = scene::load_scene(file, overrides);
-    std::unique_ptr<Solver> solver = Solver::create(sc.config);
-    s.setup_seconds = seconds_since(setup_start);
-    s.first_dt = solver->dt();
-    s.natural_first_dt = s.first_dt;
+    // The first step without mass scaling, from a solver of its own built and gone before the
+    // sample's, so that the sample's peak is of one solver, as a run's is.
+    double natural_dt = 0, natural_seconds = 0;
     if (sc.config.effects.mass_scaling) {
+      const auto natural_start = clock::now();
       SimulationConfig natural = sc.config;
       natural.effects.mass_scaling.reset();
-      s.natural_first_dt = Solver::create(natural)->dt();
+      natural_dt = Solver::create(std::move(natural))->dt();
+      natural_seconds = seconds_since(natural_start);
     }
     double weighted = 0;
     for (const auto& b : sc.config.bodies) {
@@ -136,6 +138,11 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
       s.reach_over_spacing = std::max(s.reach_over_spacing, 2.2 * b.h_over_spacing);
     }
     s.neighbours = s.particles > 0 ? weighted / s.particles : 0;
+    // The solver takes the particles, as a run's does.
+    std::unique_ptr<Solver> solver = Solver::create(hand_over_particles(sc.config));
+    s.setup_seconds = seconds_since(setup_start) - natural_seconds;
+    s.first_dt = solver->dt();
+    s.natural_first_dt = sc.config.effects.mass_scaling ? natural_dt : s.first_dt;
     double t0 = solver->time();
     const auto start = clock::now();
     double elapsed = 0;
@@ -286,7 +293,7 @@ RankEstimate estimate_ranks(const Estimate& e, int ranks) {
   r.ghosts_per_rank = std::min(n - n / N, 2.0 * e.reach_over_spacing * cuts / N);
   r.halo_share = r.ghosts_per_rank / std::max(1.0, r.particles_per_rank);
   // What each particle costs in memory, less the scene's placement (a position and a volume,
-  // 32 bytes), which every rank keeps for all particles.
+  // 32 bytes), which every rank holds for all particles while it sets up.
   constexpr double placement = 32.0;
   const double fixed = e.memory_bytes - n * e.memory_per_particle;
   r.memory_bytes_per_rank = fixed + (r.particles_per_rank + r.ghosts_per_rank) * (e.memory_per_particle - placement) +

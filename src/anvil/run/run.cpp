@@ -24,6 +24,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <utility>
 
 namespace anvil::run {
 namespace {
@@ -245,7 +246,8 @@ nlohmann::json body_summary(const SimulationConfig& config, const std::vector<Fi
   for (const auto& f : fields)
     if (f.name == "mass_scale") scale = &f;
   std::vector<std::size_t> first(bodies, 0);  // the scene's particles are body by body
-  for (std::size_t b = 1; b < bodies; ++b) first[b] = first[b - 1] + config.bodies[b - 1].volumes.size();
+  if (scale)
+    for (std::size_t b = 1; b < bodies; ++b) first[b] = first[b - 1] + config.bodies[b - 1].volumes.size();
   for (std::size_t i = 0; i < body.values.size(); ++i) {
     const auto b = static_cast<std::size_t>(body.values[i]);
     for (std::size_t d = 0; d < 3; ++d) {
@@ -359,7 +361,23 @@ double next_multiple(double interval, double time) {
 
 }  // namespace
 
-RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
+SimulationConfig hand_over_particles(SimulationConfig& config) {
+  const bool keep_volumes = config.effects.mass_scaling.has_value();
+  std::vector<std::vector<Vec3>> positions;
+  std::vector<std::vector<double>> volumes;
+  for (auto& b : config.bodies) {
+    positions.push_back(std::exchange(b.positions, {}));
+    if (!keep_volumes) volumes.push_back(std::exchange(b.volumes, {}));
+  }
+  SimulationConfig solver = config;
+  for (std::size_t k = 0; k < solver.bodies.size(); ++k) {
+    solver.bodies[k].positions = std::move(positions[k]);
+    if (!keep_volumes) solver.bodies[k].volumes = std::move(volumes[k]);
+  }
+  return solver;
+}
+
+RunResult run_scene(scene::Scene scene, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const auto wall = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
@@ -371,7 +389,7 @@ RunResult run_scene(const scene::Scene& scene, const RunOptions& options) {
 
   // A resumed run checks its checkpoint against the scene before it touches the folder.
   if (!options.resume && writer) prepare_folder(options.out_dir, scene, false);
-  std::unique_ptr<Solver> solver = Solver::create(config);
+  std::unique_ptr<Solver> solver = Solver::create(hand_over_particles(scene.config));
   LoopState loop;
   if (options.resume) {
     loop = read_checkpoint(options.out_dir, scene, *solver);

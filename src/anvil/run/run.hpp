@@ -52,6 +52,13 @@ struct RunResult {
   std::filesystem::path summary;
 };
 
-RunResult run_scene(const scene::Scene& scene, const RunOptions& options);
+// The solver's configuration: `config`'s, the bodies' particle clouds moved into it, so that
+// the caller keeps no copy of them (32 B a particle) while the solver runs. With mass
+// scaling the volumes stay in `config` too: the run's summary reads them.
+SimulationConfig hand_over_particles(SimulationConfig& config);
+
+// Runs the scene to its end (or resumes it). The solver takes the bodies' particle clouds
+// out of `scene`, so that the run does not hold them twice.
+RunResult run_scene(scene::Scene scene, const RunOptions& options);
 
 }  // namespace anvil::run
