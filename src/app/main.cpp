@@ -2,7 +2,6 @@
 // this file only lists them.
 #include "anvil/build_info.hpp"
 #include "anvil/isa.hpp"
-#include "anvil/memory_policy.hpp"
 #include "anvil/parallel/comm.hpp"
 #include "commands.hpp"
 
@@ -35,7 +34,6 @@ int main(int argc, char** argv) {
     ::setenv("OMP_WAIT_POLICY", "passive", 1);
     ::execv("/proc/self/exe", argv);
   }
-  anvil::keep_freed_memory();
   // The instruction set of the pair loops, chosen (or read from ANVIL_ISA) before any command.
   try {
     anvil::active_isa();

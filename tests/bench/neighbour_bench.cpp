@@ -9,7 +9,6 @@
 #include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
 #include "anvil/lanes.hpp"
-#include "anvil/memory_policy.hpp"
 #include "anvil/neighbour_search.hpp"
 
 #include <benchmark/benchmark.h>
@@ -152,11 +151,4 @@ BENCHMARK(BM_Build<3>)->Arg(100000)->Unit(benchmark::kMillisecond)->MeasureProce
 BENCHMARK(BM_Refresh<3>)->Arg(100000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_Density<3>)->Arg(100000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_DensityStored<3>)->Arg(100000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
-int main(int argc, char** argv) {
-  anvil::keep_freed_memory();  // as the anvil program does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+BENCHMARK_MAIN();

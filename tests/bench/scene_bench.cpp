@@ -11,7 +11,6 @@
 //   scene_bench --anvil_memory=DIM,N,1 # the same with the Taylor bars' scheme
 //   scene_bench --anvil_case=FILE      # a scene file run to its end: each stage's share
 //   scene_bench --anvil_low_memory ... # any of the above as `anvil run --low-memory` runs it
-#include "anvil/memory_policy.hpp"
 #include "anvil/scene/scene.hpp"
 #include "anvil/solver.hpp"
 
@@ -234,7 +233,6 @@ std::vector<long> list_flag(int& argc, char** argv, const std::string& flag, std
 }  // namespace
 
 int main(int argc, char** argv) {
-  anvil::keep_freed_memory();  // as the anvil program does
   for (int a = 1; a < argc; ++a)
     if (std::string(argv[a]) == "--anvil_low_memory") {
       low_memory = true;
