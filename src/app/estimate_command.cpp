@@ -106,7 +106,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
       fmt::print("peak memory              {:.4g} MB ({:.0f} bytes per particle{}); {:.4g} GB available ({})\n",
                  e.memory_bytes / 1e6, e.memory_per_particle, args->low_memory ? ", --low-memory" : "",
                  budget.bytes / 1e9, budget.source);
-      fmt::print("                         (-10 % to +21 % of the measured peak on the scenes of docs/performance.md)\n");
+      fmt::print("                         (-11 % to +23 % of the measured peak on the scenes of docs/performance.md)\n");
       fmt::print("cost per step            {:.4g} s ({} calibration steps)\n", e.seconds_per_step,
                  e.calibration_steps);
       fmt::print("setup                    {:.3g} s\n", e.setup_seconds);

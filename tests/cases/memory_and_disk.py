@@ -6,8 +6,8 @@ predicted peak memory of two smaller scenes (2-D and 3-D) matches the runs' meas
     memory_and_disk.py ANVIL SOURCE_DIR WORK_DIR
 
 The large scene is the paper's case 3.1 (cases/plate_wave.yaml) at spacing 0.025 mm:
-400 mm x 30 mm / 0.025^2 = 1.92e7 particles, about 31 GB at the 1.6 kB per particle of
-2-D (tests/bench/results.md). Every command on it runs with its address space limited to
+400 mm x 30 mm / 0.025^2 = 1.92e7 particles, about 28 GB at the 1.46 kB per particle of
+2-D (tests/bench/results.md, full physics). Every command on it runs with its address space limited to
 4 GB, so that, were it to fill the body and build the solver, it would fail rather than
 take the machine's memory; and it must stay below 400 MB resident at its peak, less than
 the 1.92e7 particles' positions and volumes alone (32 bytes each: 614 MB).
@@ -84,10 +84,10 @@ for command in (["check"], ["run", "--out", work / "big_run"], ["estimate", "--j
           f"{name} prints one line: needed, available, what to do")
     if refusal:
         needed, per_particle, factor, then = map(float, line.fullmatch(refusal[0]).groups())
-        # 1.72 kB per particle measured: the peak resident memory of runs of this scene at
-        # 1.08e5 and 4.32e5 particles (245 and 803 MB, docs/performance.md, Memory
+        # 1.57 kB per particle measured: the peak resident memory of runs of this scene at
+        # 1.08e5 and 4.32e5 particles (225 and 733 MB, docs/performance.md, Memory
         # prediction), their difference over the particles'; the sample's within 25 %.
-        check(1.72 * 0.75 < per_particle < 1.72 * 1.25, f"{name}: {per_particle} kB per particle (1.72)")
+        check(1.57 * 0.75 < per_particle < 1.57 * 1.25, f"{name}: {per_particle} kB per particle (1.57)")
         check(abs(needed - 1.92e7 * per_particle * 1e3 / 1e9) < 0.05 * needed, f"{name}: needed = particles x bytes")
         check(then < 8.0, f"{name}: the suggested --spacing-factor {factor} fits 8 GB ({then} GB)")
     check(peak < 400, f"{name} placed no particle: {peak:.0f} MB resident at its peak")

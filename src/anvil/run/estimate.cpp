@@ -174,8 +174,8 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
   // frees for them (run.cpp), and its lists grow to exactly their candidates, yet without a
   // margin the prediction falls 22 % under the peak of case 3.1 at 4.3e5 particles and 14 %
   // under the copper Taylor bar at 1.1e4 (docs/performance.md, Memory prediction). The margin
-  // is twice the sample's raw particle fields, which keeps the table's runs within -10 % and
-  // +21 %. A rebuild of the neighbour lists later in the run peaks no higher than the first
+  // is twice the sample's raw particle fields, which keeps the table's runs within -11 % and
+  // +23 %. A rebuild of the neighbour lists later in the run peaks no higher than the first
   // build (the old candidates are freed first, neighbour_search.cpp).
   s.peak_bytes = peak_resident_bytes() + 2.0 * s.raw_particle_frame_bytes;
   return s;
