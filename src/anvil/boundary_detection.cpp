@@ -10,7 +10,7 @@ namespace anvil {
 // Eq (25) in a pass of its own (boundary_particle.hpp).
 template <int Dim>
 void detect_boundary(Particles<Dim>& p, const NeighbourList<Dim>& nl, const BoundaryPart& part) {
-  const std::vector<double> volume = volumes(p);
+  const std::vector<double>& volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     boundary_detail::detect_particle(p, nl, pairs_of(nl, i), volume.data(), part, i);
   });

@@ -36,7 +36,7 @@ void consistent_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Corr
   using Vec = typename Particles<Dim>::Vec;
   // V_j once per particle; sigma_j = S_j - p_j I from S and p as the pass reads them (the
   // arithmetic of Particles::total_stress, so the same bits, without an array of it).
-  const std::vector<double> volume = volumes(p);
+  const std::vector<double>& volume = volumes(p);
   const double* xs = p.x.data()->data();
   const double* ss = p.S.data()->data();  // StressComponents: stress_index(a, b)
   const double* bs = rk.b.data()->data();

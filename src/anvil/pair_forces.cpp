@@ -28,7 +28,8 @@ void pair_loop(Particles<Dim>& p, const NeighbourList<Dim>& nl, const PlainPairT
   using Mat = typename Particles<Dim>::Mat;
   // Per particle, not per pair: sigma/rho^2 at t^{n+1} for the force, the step's mean of
   // sigma/rho^2 for the energy equation (the viscosity's: viscosity_lanes.hpp).
-  std::vector<Mat> s, s_mean;
+  std::vector<Mat>& s = p.scratch.s;
+  std::vector<Mat>& s_mean = p.scratch.s_mean;
   if constexpr (Momentum || Energy) {
     if constexpr (Momentum) s.resize(p.size());
     if constexpr (Energy) s_mean.resize(p.size());

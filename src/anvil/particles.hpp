@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -158,6 +159,26 @@ struct Particles {
     return stress_matrix<Dim>(S[i]).template topLeftCorner<Dim, Dim>() - this->p[i] * Mat::Identity();
   }
 
+  // What the passes fill anew every step (the volumes m / rho, the plain pair pass's stress
+  // arrays, the viscosity's per-particle scalars), kept from one step to the next: a block
+  // freed and allocated again is mapped afresh by glibc when it is larger than the largest
+  // block freed before it (at most 32 MB), and its pages are then faulted in every step. Not
+  // state: no checkpoint, reordering, halo or output reads it. The solver frees it before a
+  // neighbour build and before output (release_scratch), so that it adds nothing there.
+  struct Scratch {
+    std::vector<double> volume;
+    std::vector<Mat> s, s_mean;
+    std::vector<std::array<double, 4>> viscosity_scalars;
+    std::vector<double> viscosity_share;
+  };
+  mutable Scratch scratch;
+  void release_scratch() const { scratch = {}; }
+  std::size_t scratch_bytes() const {
+    return scratch.volume.capacity() * sizeof(double) + (scratch.s.capacity() + scratch.s_mean.capacity()) * sizeof(Mat) +
+           scratch.viscosity_scalars.capacity() * sizeof(std::array<double, 4>) +
+           scratch.viscosity_share.capacity() * sizeof(double);
+  }
+
   // Bytes held by the per-particle arrays (their capacity), for the memory figures.
   std::size_t array_bytes() const {
     std::size_t total = 0;
@@ -220,10 +241,12 @@ inline Mat3 Particles<Dim>::spin(std::size_t i) const {
 }
 
 // V_i = m_i / rho_i of every particle held (the ghosts too): what the pair loops read, once
-// per particle rather than one division per pair.
+// per particle rather than one division per pair. Written into the particles' scratch, valid
+// until the next call.
 template <int Dim>
-std::vector<double> volumes(const Particles<Dim>& p) {
-  std::vector<double> volume(p.size());
+const std::vector<double>& volumes(const Particles<Dim>& p) {
+  std::vector<double>& volume = p.scratch.volume;
+  volume.resize(p.size());
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
   for (std::size_t i = 0; i < p.size(); ++i) volume[i] = p.m[i] / p.rho[i];
   return volume;

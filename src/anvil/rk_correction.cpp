@@ -12,7 +12,7 @@ template <int Dim>
 void compute_kernel_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
                                double max_condition, CorrectionCoefficients<Dim>& out) {
   rk_detail::prepare(out, p.owned);
-  const std::vector<double> volume = volumes(p);
+  const std::vector<double>& volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     rk_detail::correct_particle(i, p, nl, pairs_of(nl, i), volume.data(), max_condition, out);
   });

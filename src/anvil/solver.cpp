@@ -151,7 +151,11 @@ class SphSolver final : public Solver {
       visit({out.name, out.components, std::span<const double>(stored.data(), values)});
     }
   }
-  void release_until_next_step() override { nl_.release_pairs(); }
+  void release_until_next_step() override {
+    nl_.release_pairs();
+    p_.release_scratch();
+  }
+  void release_scratch() override { p_.release_scratch(); }
   void release_field_views() const override {
     scratch_ = {};
     stored_order_ = {};
@@ -168,7 +172,8 @@ class SphSolver final : public Solver {
     for (const auto& a : scratch_) scratch += a.capacity() * sizeof(double);
     std::vector<std::pair<std::string, std::size_t>> out{{"particle arrays", p_.array_bytes()},
                                                          {"neighbour pair slots", nl_.slot_bytes()},
-                                                         {"neighbour list, other", nl_.other_bytes()}};
+                                                         {"neighbour list, other", nl_.other_bytes()},
+                                                         {"pass scratch", p_.scratch_bytes()}};
     for (const auto& m : modules_) {
       const auto parts = m->memory();
       out.insert(out.end(), parts.begin(), parts.end());
@@ -326,6 +331,10 @@ class SphSolver final : public Solver {
     add({"neighbours", {}, Place::neighbours, true, {"x", "h"}}, [this] {
       if (halo_) halo_->update(std::vector<std::string>{"x"});
       if (p_.x_at_build.empty() || moved_beyond_half_skin()) {
+        // What the passes and the refresh below make anew is freed before the reordering's
+        // copies and the build's cell list are made: the pairs' kernel values and the
+        // passes' scratch.
+        release_until_next_step();
         if (halo_) halo_->drop();
         if (halo_ && builds_since_reorder_ >= reorder_every_) rebalance();
         if (builds_since_reorder_ >= reorder_every_) reorder_in_cell_order();

@@ -135,10 +135,14 @@ class Solver {
   // resident between frames.
   virtual void release_field_views() const = 0;
   // Frees what the next step computes anew before it reads it (the neighbour pairs within
-  // support and their kernel values; with --low-memory nothing is stored to free): a run
+  // support and their kernel values, with --low-memory not stored; the passes' scratch,
+  // Particles::Scratch): a run
   // calls it before it writes a frame or a checkpoint, whose copies of the fields then take
   // that room instead of adding to the run's peak.
   virtual void release_until_next_step() = 0;
+  // Frees the passes' scratch alone (Particles::Scratch), which the next step fills anew:
+  // the state guard's field copy takes its room.
+  virtual void release_scratch() = 0;
 
   // Bytes the solver holds between steps, by part, for the memory figures of the benchmarks:
   // "particle arrays" (every per-particle array, core and effects),

@@ -55,7 +55,7 @@ ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const typename NeighbourLis
 
 template <int Dim, class K>
 void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel, const BoundaryPart* boundary) {
-  const std::vector<double> volume = volumes(p);
+  const std::vector<double>& volume = volumes(p);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     const auto pairs = pairs_of(kernel.nl, i);
     if (boundary) boundary_detail::detect_particle(p, kernel.nl, pairs, volume.data(), *boundary, i);
@@ -71,7 +71,7 @@ template <int Dim>
 void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl, double max_condition,
                                  CorrectionCoefficients<Dim>& rk, const BoundaryPart* boundary) {
   rk_detail::prepare(rk, p.owned);
-  const std::vector<double> volume = volumes(p);
+  const std::vector<double>& volume = volumes(p);
   const CorrectedKernel<Dim> kernel{nl, rk};
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     const auto pairs = pairs_of(nl, i);  // evaluated once for the three loops over them

@@ -20,7 +20,8 @@ class ViscosityLanes {
  public:
   // The per-particle inputs, once per pass: m, h, c and rho side by side (a lane reads a
   // neighbour's four with one load) and the switch's share.
-  ViscosityLanes(const Particles<Dim>& p, const ArtificialViscosity& params) : av_(params) {
+  ViscosityLanes(const Particles<Dim>& p, const ArtificialViscosity& params)
+      : av_(params), scalars_(p.scratch.viscosity_scalars), share_(p.scratch.viscosity_share) {
     const std::size_t n = p.size();
     scalars_.resize(n);
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
@@ -76,8 +77,8 @@ class ViscosityLanes {
 
  private:
   const ArtificialViscosity& av_;
-  std::vector<std::array<double, 4>> scalars_;
-  std::vector<double> share_;
+  std::vector<std::array<double, 4>>& scalars_;  // the particles' scratch
+  std::vector<double>& share_;
 };
 
 }  // namespace anvil

@@ -243,6 +243,43 @@ TEST(LowMemory, SameStateWithThePairsEvaluatedInThePasses2D) { same_state_withou
 TEST(LowMemory, SameStateWithThePairsEvaluatedInThePasses3D) { same_state_without_stored_pairs(3, false); }
 TEST(LowMemory, SameStateWithTheConsistentForce3D) { same_state_without_stored_pairs(3, true); }
 
+// The passes' scratch (Particles::Scratch: volumes, the plain pass's stress arrays, the
+// viscosity's scalars) is kept from one step to the next and carries nothing between them:
+// a solver that frees it after every step, as a run does before its frames, steps to the
+// same bits. Plain force (its stress arrays) and consistent force, viscosity on in both.
+void scratch_carries_no_state(int dim, bool consistent) {
+  auto run = [&](bool release) {
+    SimulationConfig c = test::block_on_plane(dim, 50.0, true);
+    c.effects.correction->consistent_momentum = consistent;
+    const auto s = Solver::create(c);
+    std::vector<std::size_t> held;
+    for (int n = 0; n < 20; ++n) {
+      s->step();
+      for (const auto& [part, bytes] : s->memory_use())
+        if (part == "pass scratch") held.push_back(bytes);
+      if (release) s->release_until_next_step();
+    }
+    std::vector<std::vector<double>> values;
+    for (const auto& f : s->fields()) values.emplace_back(f.values.begin(), f.values.end());
+    return std::make_tuple(values, held, s->particle_count());
+  };
+  const auto [kept, kept_bytes, n] = run(false);
+  const auto [released, released_bytes, n_released] = run(true);
+  ASSERT_EQ(kept.size(), released.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) EXPECT_TRUE(kept[k] == released[k]) << "field " << k;
+  ASSERT_EQ(kept_bytes.size(), 20u);
+  // Held after every step (the volumes at least: 8 B a particle), and no more than the
+  // largest set of arrays a pass fills (the plain pass's two Dim x Dim arrays, the volumes,
+  // the viscosity's four scalars and share: 2 Dim^2 + 6 doubles a particle).
+  for (const std::size_t b : kept_bytes) {
+    EXPECT_GE(b, 8 * n);
+    EXPECT_LE(b, (2 * dim * dim + 6) * 8 * n);
+  }
+}
+
+TEST(PassScratch, CarriesNoStateBetweenSteps2D) { scratch_carries_no_state(2, false); }
+TEST(PassScratch, CarriesNoStateBetweenSteps3D) { scratch_carries_no_state(3, true); }
+
 // The solver stores the particles of each body in cell order (reordered every few neighbour
 // builds), but output stays in the scene's order: point ids in frames never change. Two bodies
 // whose fill order (x fastest, then y) is far from cell order, checked at the start (exactly)

@@ -437,8 +437,10 @@ RunResult run_scene(scene::Scene scene, const RunOptions& options) {
   const StabilityGuard guard(config, loop.first_dt);
   std::set<std::string> warned;  // the effects whose warning was printed
   const auto write_output = [&] {
+    // The guard's and the frame's field copies take the room of the pairs and the passes'
+    // scratch, which the next step makes anew.
+    solver->release_until_next_step();
     guard.check(*solver);  // never a bad state into a file
-    solver->release_until_next_step();  // the frame's field copies take the pairs' room
     const auto fields = solver->owned_fields();
     const std::size_t frame = frames_written++;
     if (comm.distributed()) {
@@ -487,8 +489,8 @@ RunResult run_scene(scene::Scene scene, const RunOptions& options) {
             (every.wall_interval && wall() - last_checkpoint_wall >= *every.wall_interval));
   };
   const auto save_checkpoint = [&] {
-    guard.check(*solver);  // never a bad state into a checkpoint either
     solver->release_until_next_step();
+    guard.check(*solver);  // never a bad state into a checkpoint either
     LoopState saved = loop;
     saved.wall_seconds += wall();
     saved.frame_times = series->frame_times();
@@ -518,7 +520,10 @@ RunResult run_scene(scene::Scene scene, const RunOptions& options) {
       const auto step_start = clock::now();
       solver->step();
       stepping_seconds += std::chrono::duration<double>(clock::now() - step_start).count();
-      if (guard.due(solver->steps())) guard.check(*solver);
+      if (guard.due(solver->steps())) {
+        solver->release_scratch();  // the check's field copy takes its room (every tenth step)
+        guard.check(*solver);
+      }
       loop.step_penetration = std::max(loop.step_penetration, solver->max_penetration());
       loop.max_penetration = std::max(loop.max_penetration, solver->max_penetration());
       if (solver->time() >= loop.next_output - 1e-12 * interval || solver->time() >= end) {
