@@ -164,7 +164,8 @@ struct Particles {
   // freed and allocated again is mapped afresh by glibc when it is larger than the largest
   // block freed before it (at most 32 MB), and its pages are then faulted in every step. Not
   // state: no checkpoint, reordering, halo or output reads it. The solver frees it before a
-  // neighbour build and before output (release_scratch), so that it adds nothing there.
+  // neighbour build, before output and before the state guard's check (release_scratch), so
+  // that it adds nothing there.
   struct Scratch {
     std::vector<double> volume;
     std::vector<Mat> s, s_mean;
