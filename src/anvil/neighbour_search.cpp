@@ -34,16 +34,16 @@ auto coords(const Grid& g, const Vec& p) {
   return c;
 }
 
-template <class T>
-void release(std::vector<T>& a) {
-  std::vector<T>().swap(a);
+template <class T, class A>
+void release(std::vector<T, A>& a) {
+  std::vector<T, A>().swap(a);
 }
 
 // a.resize(n), to exactly n when it grows past its capacity (a resize grows the capacity
 // geometrically: a list of a few more candidates than the last would hold up to twice its
 // slots).
-template <class T>
-void resize_exactly(std::vector<T>& a, std::size_t n) {
+template <class T, class A>
+void resize_exactly(std::vector<T, A>& a, std::size_t n) {
   if (n > a.capacity()) release(a);
   a.resize(n);
 }
@@ -181,7 +181,7 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   // The first block's buffer becomes the list, with room reserved for all (reserved pages
   // that are never written take no memory), so that the list is never held twice.
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
+  std::vector<BulkVector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
   const std::size_t room = candidate_room(g, x, owned);
   buffers[0].reserve(room);
   const double* xs = sorted_x_.data()->data();
@@ -316,8 +316,8 @@ std::size_t NeighbourList<Dim>::pair_count() const {
 }
 
 namespace {
-template <class T>
-std::size_t held(const std::vector<T>& a) {
+template <class T, class A>
+std::size_t held(const std::vector<T, A>& a) {
   return a.capacity() * sizeof(T);
 }
 }  // namespace

@@ -30,6 +30,7 @@
 // reordering, and then calls build() on x_at_build, not on x (SphSolver::rebuild_neighbours
 // in solver.cpp does that).
 
+#include "anvil/bulk_allocator.hpp"
 #include "anvil/config.hpp"
 
 #include <Eigen/Core>
@@ -46,11 +47,11 @@ struct NeighbourList {
   using Vec = Eigen::Matrix<double, Dim, 1>;
 
   std::vector<std::size_t> offset;      // slots of particle i: [offset[i], offset[i+1])
-  std::vector<std::uint32_t> candidate; // within support * h_ij + skin at the last build
+  BulkVector<std::uint32_t> candidate;  // within support * h_ij + skin at the last build
   std::vector<std::uint32_t> count;     // pairs within support among them, this evaluation
-  std::vector<std::uint32_t> j;         // per slot: the neighbour
-  std::vector<double> w;                // W_ij
-  std::vector<double> f;                // (dW/dr)/r; grad_i W_ij = f * (x_i - x_j)
+  BulkVector<std::uint32_t> j;          // per slot: the neighbour
+  BulkVector<double> w;                 // W_ij
+  BulkVector<double> f;                 // (dW/dr)/r; grad_i W_ij = f * (x_i - x_j)
   std::vector<double> w_self;           // W(0, h_i): the self term of kernel sums
   // Whether evaluate_kernel() fills count, j, w and f; if not, pairs_of (pair_kernel.hpp)
   // evaluates a particle's pairs when a pass asks for them.

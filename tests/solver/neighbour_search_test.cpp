@@ -9,7 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <random>
 #include <set>
 
@@ -246,6 +250,52 @@ void same_sequences_in_any_order_and_part(unsigned seed) {
 
 TEST(NeighbourSearch, SameSequencesInAnyOrderAndPart2D) { same_sequences_in_any_order_and_part<2>(11); }
 TEST(NeighbourSearch, SameSequencesInAnyOrderAndPart3D) { same_sequences_in_any_order_and_part<3>(12); }
+
+// The per-slot arrays' storage (bulk_allocator.hpp): blocks from operator new below 2 MiB,
+// mapped blocks above; both keep what is written through copies, growth and swaps.
+TEST(NeighbourSearch, BulkStorageKeepsWhatIsWritten) {
+  for (const std::size_t n : {std::size_t{100}, std::size_t{3} << 20}) {  // 800 B, 24 MiB
+    BulkVector<double> a(n);
+    for (std::size_t k = 0; k < n; ++k) a[k] = 0.5 * static_cast<double>(k);
+    BulkVector<double> b = a;
+    b.resize(2 * n);  // moves into a new block
+    for (std::size_t k = n; k < 2 * n; ++k) b[k] = -1.0;
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(b[k], 0.5 * static_cast<double>(k)) << "n " << n << ", k " << k;
+    BulkVector<double>().swap(a);
+    EXPECT_EQ(a.capacity(), 0u);
+    EXPECT_EQ(b[2 * n - 1], -1.0);
+  }
+}
+
+// Where the system offers transparent huge pages to those who ask (madvise or always), a
+// large list's arrays get them: the first touch of each 2 MiB is one page fault, not 512.
+TEST(NeighbourSearch, LargeSlotArraysAskForHugePages) {
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  std::getline(mode, modes);
+  if (modes.find("[never]") != std::string::npos || modes.empty())
+    GTEST_SKIP() << "transparent huge pages are off here: " << modes;
+  BulkVector<double> a(std::size_t{8} << 20);  // 64 MiB
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] = 1.0;
+  // The mapping that holds the array: its AnonHugePages line in /proc/self/smaps.
+  const auto at = reinterpret_cast<std::uintptr_t>(a.data());
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  long huge_kib = -1;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t lo = 0, hi = 0;
+    char dash = 0;
+    std::istringstream range(line);
+    if (range >> std::hex >> lo >> dash >> hi && dash == '-') {
+      inside = lo <= at && at < hi;
+      continue;
+    }
+    if (inside && line.rfind("AnonHugePages:", 0) == 0) huge_kib = std::stol(line.substr(14));
+  }
+  ASSERT_GE(huge_kib, 0) << "no mapping holds the array";
+  EXPECT_GT(huge_kib, 0) << "64 MiB written, no huge page (transparent_hugepage: " << modes << ")";
+}
 
 }  // namespace
 }  // namespace anvil
