@@ -11,9 +11,9 @@
 // - a resize leaves the new elements uninitialised (default-initialised: no zeroing pass
 //   over memory the kernel hands out zeroed and the caller writes anyway). Code that reads a
 //   slot writes it first: the neighbour list fills every slot it reads.
-// Blocks below 2 MiB come from operator new, as from std::allocator. A block of its own is
-// mapped for each larger one and unmapped when freed, so freed memory goes back to the
-// system at once, as glibc does for blocks of this size.
+// Blocks below 2 MiB come from operator new, as from std::allocator. Each larger one is a
+// mapping of its own, unmapped when freed: its memory goes back to the system at once, as
+// glibc does for its largest blocks.
 
 #include <sys/mman.h>
 
