@@ -10,9 +10,12 @@
 
 namespace anvil {
 
-// Eqs (22)-(27) (method.md section 3). For each boundary particle (every particle when
-// boundary detection is off) and each target, with x_c the closest surface point and n its
-// outward normal:
+// Eqs (9)-(14): the contact's Kuhn-Tucker conditions (gap >= 0, pressure >= 0, their
+// product 0) in the weak form, regularised by a penalty on the penetration rate and one on
+// the penetration depth, t = kappa_v gdot + kappa_g g while the particle penetrates; eqs
+// (22)-(27) (method.md section 3) give the two constants and the gap. For each boundary
+// particle (every particle when boundary detection is off) and each target, with x_c the
+// closest surface point and n its outward normal:
 //   delta = R - (x_i - x_c) . n,  R = dx/2                                   (26)
 //   deltadot = -(v_i - v_surface) . n                                        (27)
 //   sigma = rho_i c_i deltadot + E_i delta / h0 >= 0,  c_i = sqrt(E_i / rho_i) (24)
