@@ -105,6 +105,7 @@ class SphSolver final : public Solver {
   double time() const override { return state_.time; }
   double dt() const override { return state_.dt; }
   std::int64_t steps() const override { return state_.steps; }
+  std::int64_t neighbour_builds() const override { return neighbour_builds_; }
   std::size_t particle_count() const override { return total_particles_; }
   std::vector<StageInfo> stages() const override {
     std::vector<StageInfo> out;
@@ -637,6 +638,7 @@ class SphSolver final : public Solver {
   // The list from the positions at the last build: a restart that restores the particle
   // arrays and builds_since_reorder_ calls this to continue with the identical list.
   void rebuild_neighbours() {
+    ++neighbour_builds_;
     if (!comm_.distributed()) {
       nl_.build(p_.x_at_build, p_.h, p_.owned, support_, skin(), {p_.id});
     } else {
@@ -726,6 +728,7 @@ class SphSolver final : public Solver {
   // The particles are put back in cell order every this many list builds.
   static constexpr int reorder_every_ = 10;
   int builds_since_reorder_ = reorder_every_;  // the first build reorders
+  std::int64_t neighbour_builds_ = 0;
   double h_max_ = 0;
 };
 

@@ -90,6 +90,8 @@ class Solver {
   virtual double time() const = 0;
   virtual double dt() const = 0;  // the step the next step() will take
   virtual std::int64_t steps() const = 0;
+  // Neighbour-list builds this solver has made (its first, and a restart's, included).
+  virtual std::int64_t neighbour_builds() const = 0;
   virtual std::size_t particle_count() const = 0;
   // The stages the step runs, in order ("kick_drift", "neighbours", "rates", ...), each with
   // the parts it runs (one, or several for a fused pass: "rates" runs kernel_correction,

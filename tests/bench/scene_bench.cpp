@@ -10,6 +10,7 @@
 //                                      # (one case per process: the peak is the process's)
 //   scene_bench --anvil_memory=DIM,N,1 # the same with the Taylor bars' scheme
 //   scene_bench --anvil_case=FILE      # a scene file run to its end: each stage's share
+//   scene_bench --anvil_case=FILE --anvil_end_time=T  # ... run to T (s) instead
 //   scene_bench --anvil_low_memory ... # any of the above as `anvil run --low-memory` runs it
 #include "anvil/scene/scene.hpp"
 #include "anvil/solver.hpp"
@@ -118,9 +119,10 @@ std::string scene_text(int dim, double n, Scheme scheme = Scheme::paper) {
 
 bool low_memory = false;  // --anvil_low_memory
 
-anvil::scene::Scene load(const std::filesystem::path& file) {
+anvil::scene::Scene load(const std::filesystem::path& file, std::optional<double> end_time = {}) {
   anvil::scene::Overrides overrides;
   overrides.low_memory = low_memory;
+  overrides.end_time = end_time;
   return anvil::scene::load_scene(file, overrides);
 }
 
@@ -164,10 +166,11 @@ int memory(int dim, double n, Scheme scheme) {
   return 0;
 }
 
-// A whole scene (the paper's cases) run to its end time with stage timing: the share of the
-// step each stage takes, as one JSON line.
-int whole_case(const std::string& file) {
-  const anvil::scene::Scene scene = load(file);
+// A whole scene (the paper's cases) run to its end time, or to `end_time`, with stage timing:
+// the share of the step each stage takes, as one JSON line. Its steps include the neighbour
+// builds a run pays for, which the benchmarks' few timed steps at 1e5 do not reach.
+int whole_case(const std::string& file, std::optional<double> end_time) {
+  const anvil::scene::Scene scene = load(file, end_time);
   const auto solver = anvil::Solver::create(scene.config);
   solver->time_stages(true);
   while (solver->time() < scene.config.time.end_time * (1 - 1e-12)) solver->step();
@@ -177,10 +180,11 @@ int whole_case(const std::string& file) {
   std::string shares;
   for (const auto& [name, t] : seconds)
     shares += fmt::format("{}\"{}\": {:.4f}", shares.empty() ? "" : ", ", name, t / total);
+  std::string name = std::filesystem::path(file).stem().string();
+  if (end_time) name += fmt::format(" to {:g} us", *end_time * 1e6);
   fmt::print("{{\"case\": \"{}\", \"particles\": {}, \"steps\": {}, \"cpu_seconds\": {:.3f}, "
-             "\"shares\": {{{}}}}}\n",
-             std::filesystem::path(file).stem().string(), solver->particle_count(), solver->steps(),
-             total, shares);
+             "\"builds\": {}, \"shares\": {{{}}}}}\n",
+             name, solver->particle_count(), solver->steps(), total, solver->neighbour_builds(), shares);
   return 0;
 }
 
@@ -240,8 +244,11 @@ int main(int argc, char** argv) {
       --argc;
       break;
     }
+  std::optional<double> end_time;
   for (int a = 1; a < argc; ++a)
-    if (std::string(argv[a]).rfind("--anvil_case=", 0) == 0) return whole_case(argv[a] + 13);
+    if (std::string(argv[a]).rfind("--anvil_end_time=", 0) == 0) end_time = std::stod(argv[a] + 17);
+  for (int a = 1; a < argc; ++a)
+    if (std::string(argv[a]).rfind("--anvil_case=", 0) == 0) return whole_case(argv[a] + 13, end_time);
   const auto mem = list_flag(argc, argv, "--anvil_memory", {});
   if (mem.size() == 2 || mem.size() == 3)
     return memory(static_cast<int>(mem[0]), static_cast<double>(mem[1]),

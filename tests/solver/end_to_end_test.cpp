@@ -317,3 +317,36 @@ TEST(ParticleOrder, FieldsStayInSceneOrder) {
 
 }  // namespace
 }  // namespace anvil
+
+namespace anvil {
+namespace {
+
+// The list is built again once some particle has moved half the skin (0.2 h) since the last
+// build: a block in free flight at speed v, every particle moving v dt a step, is built again
+// every k steps, k the first count of steps whose travel exceeds 0.1 h; a block at rest
+// never. What the benchmark's whole-run rows report as builds.
+TEST(NeighbourBuilds, FollowTheSkin) {
+  for (const double speed : {0.0, 500.0}) {
+    SimulationConfig c = test::block_on_plane(2, speed, false);
+    c.targets.clear();
+    c.effects.contact.reset();
+    c.effects.viscosity.reset();
+    c.time.fixed_dt = 2e-8;
+    const double h = c.bodies[0].h_over_spacing * c.bodies[0].spacing;
+    const auto solver = Solver::create(c);
+    ASSERT_EQ(solver->neighbour_builds(), 1) << "the first build, at create";
+    const int steps = 120;
+    for (int s = 0; s < steps; ++s) solver->step();
+    if (speed == 0.0) {
+      EXPECT_EQ(solver->neighbour_builds(), 1) << "a block at rest keeps its list";
+      continue;
+    }
+    const auto k = static_cast<int>(std::floor(0.1 * h / (speed * *c.time.fixed_dt))) + 1;  // 8: 75 / 10 um
+    // Round-off in the travel may move a build by a step: within one build of the count.
+    EXPECT_NEAR(static_cast<double>(solver->neighbour_builds()), 1.0 + steps / k, 1.0)
+        << "a build every " << k << " steps expected";
+  }
+}
+
+}  // namespace
+}  // namespace anvil
