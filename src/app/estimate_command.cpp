@@ -69,6 +69,7 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                                 {"memory_bytes", e.memory_bytes},
                                 {"memory_bytes_per_particle", e.memory_per_particle},
                                 {"memory_available_bytes", budget.bytes},
+                                {"memory_bytes_low_memory", run::low_memory_bytes(e)},
                                 {"low_memory", args->low_memory},
                                 {"calibration_steps", e.calibration_steps},
                                 {"seconds_per_step", e.seconds_per_step},
@@ -107,6 +108,10 @@ void add_estimate_command(CLI::App& app, int& exit_code) {
                  e.memory_bytes / 1e6, e.memory_per_particle, args->low_memory ? ", --low-memory" : "",
                  budget.bytes / 1e9, budget.source);
       fmt::print("                         (-11 % to +23 % of the measured peak on the scenes of docs/performance.md)\n");
+      if (e.pair_bytes_per_particle > 0)
+        fmt::print("                         about {:.4g} MB with --low-memory (the same results; the stored pairs "
+                   "take {:.0f} bytes per particle)\n",
+                   run::low_memory_bytes(e) / 1e6, e.pair_bytes_per_particle);
       fmt::print("cost per step            {:.4g} s ({} calibration steps)\n", e.seconds_per_step,
                  e.calibration_steps);
       fmt::print("setup                    {:.3g} s\n", e.setup_seconds);

@@ -24,7 +24,7 @@ void add_memory_limit_option(CLI::App& cmd, std::optional<double>& limit) {
 void add_low_memory_option(CLI::App& cmd, bool& low_memory) {
   cmd.add_flag("--low-memory", low_memory,
                "Evaluate the neighbour pairs' kernel in each pass instead of storing it: the same results "
-               "with about a third of the memory in 3-D and half in 2-D, for 10-50 % more time per step");
+               "with about a third of the memory in 3-D and half in 2-D, for 10-30 % more time per step");
 }
 
 run::MemoryBudget memory_budget(const std::optional<double>& limit) {

@@ -179,6 +179,34 @@ TEST(MemoryRefusal, NamesNeededAvailableAndASpacingFactorThatFits) {
   EXPECT_NE(twice->find(fmt::format("--spacing-factor {:g} ", 2 * factor)), std::string::npos) << *twice;
 }
 
+// --low-memory is offered first when the scene without its stored pairs fits 90 % of the
+// budget, with what it would then need; not when it would not fit.
+TEST(MemoryRefusal, OffersLowMemoryWhenThatAloneFits) {
+  run::Estimate e;
+  e.scene_name = "plate";
+  e.dimension = 2;
+  e.particles = 1.92e7;
+  e.memory_per_particle = 1700;
+  e.pair_bytes_per_particle = 900;
+  e.memory_bytes = 50e6 + e.particles * e.memory_per_particle;  // 32.7 GB; 18.9 GB less 80 % of the pairs
+  const auto tight = run::memory_refusal(e, {8e9, "--memory-limit"}, 1.0);
+  ASSERT_TRUE(tight);
+  EXPECT_EQ(tight->find("--low-memory"), std::string::npos) << "18.9 GB does not fit 8: " << *tight;
+  EXPECT_NE(tight->find(": use --spacing-factor "), std::string::npos) << *tight;
+  EXPECT_DOUBLE_EQ(run::low_memory_bytes(e), e.memory_bytes - 0.8 * e.particles * 900);
+  const auto roomy = run::memory_refusal(e, {25e9, "--memory-limit"}, 1.0);
+  ASSERT_TRUE(roomy);
+  EXPECT_NE(roomy->find(": use --low-memory (about 18.9 GB; the same results, 10-30 % more time per step), "
+                        "--spacing-factor "),
+            std::string::npos)
+      << *roomy;
+  EXPECT_NE(roomy->find(" or a machine with more memory"), std::string::npos) << *roomy;
+  e.pair_bytes_per_particle = 0;  // an estimate made with --low-memory
+  const auto made_low = run::memory_refusal(e, {25e9, "--memory-limit"}, 1.0);
+  ASSERT_TRUE(made_low);
+  EXPECT_EQ(made_low->find("--low-memory"), std::string::npos) << *made_low;
+}
+
 TEST(DiskVerdict, RefusesWhatCannotFitAndWarnsWhenLittleWouldBeLeft) {
   run::Estimate e;
   e.frames = 100;

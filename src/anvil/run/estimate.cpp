@@ -65,6 +65,7 @@ struct Sample {
   double frame_bytes = 0;        // one frame's files
   double raw_particle_frame_bytes = 0;  // the particle fields before compression
   double state_bytes = 0;        // the solver's particle arrays, what a checkpoint holds
+  double pair_bytes = 0;         // the stored pairs: neighbour, W, dW/dr/r per slot (0 without)
   double neighbours = 0;         // lattice estimate, weighted by the particles
   double reach_over_spacing = 0; // the largest candidate radius, in its body's spacings
 };
@@ -164,6 +165,9 @@ Sample measure(const std::filesystem::path& file, scene::Overrides overrides, do
     s.mean_dt = s.steps ? (solver->time() - t0) / static_cast<double>(s.steps) : s.first_dt;
     for (const auto& [part, bytes] : solver->memory_use()) {
       if (part == "particle arrays") s.state_bytes = static_cast<double>(bytes);
+      // Of a slot's 24 bytes (candidate, neighbour, W, dW/dr/r) all but the candidate's 4 are
+      // the stored pairs'; a list that does not store them holds the candidates alone.
+      if (part == "neighbour pair slots" && sc.config.store_pairs) s.pair_bytes = static_cast<double>(bytes) * 20.0 / 24.0;
     }
     const bool timed = options.calibration_seconds > 0;
     solver->release_until_next_step();  // as a run does before its frames
@@ -242,6 +246,7 @@ Estimate estimate_scene(const std::filesystem::path& scene_file, const scene::Ov
   e.memory_per_particle = n > n2 ? (e.memory_bytes - large.peak_bytes) / (n - n2)
                                  : (small ? (large.peak_bytes - small->peak_bytes) / (n2 - small->particles)
                                           : (large.peak_bytes - rss_before) / n2);
+  e.pair_bytes_per_particle = n2 > 0 ? large.pair_bytes / n2 : 0;
 
   // dt follows the spacing (CFL, eq. (23)) unless the scene fixes it.
   const double dt_scale = plan.fixed_dt ? 1.0 : 1.0 / f_large;
@@ -360,6 +365,10 @@ MemoryBudget available_memory(const std::filesystem::path& root) {
   return budget;
 }
 
+double low_memory_bytes(const Estimate& e) {
+  return e.pair_bytes_per_particle > 0 ? e.memory_bytes - 0.8 * e.particles * e.pair_bytes_per_particle : 0.0;
+}
+
 std::optional<std::string> memory_refusal(const Estimate& e, const MemoryBudget& budget, double spacing_factor) {
   const int dimension = e.dimension;
   if (e.memory_bytes <= budget.bytes) return std::nullopt;
@@ -369,10 +378,16 @@ std::optional<std::string> memory_refusal(const Estimate& e, const MemoryBudget&
   const double particle_bytes = e.particles * e.memory_per_particle;
   const double fixed = e.memory_bytes - particle_bytes;
   const double room = 0.9 * budget.bytes - fixed;
+  // Without the stored pairs (the same results, the pairs evaluated in each pass).
+  const double low = low_memory_bytes(e);
+  if (low > 0 && low <= 0.9 * budget.bytes)
+    advice = fmt::format("use --low-memory (about {:.1f} GB; the same results, 10-30 % more time per step), ",
+                         low / 1e9);
   if (room > 0 && particle_bytes > 0) {
     const double extra = std::ceil(10.0 * std::pow(particle_bytes / room, 1.0 / dimension)) / 10.0;
-    advice = fmt::format("use --spacing-factor {:g} (about {:.1f} GB) or a machine with more memory",
-                         spacing_factor * extra, (fixed + particle_bytes / std::pow(extra, dimension)) / 1e9);
+    advice += fmt::format("{}--spacing-factor {:g} (about {:.1f} GB) or a machine with more memory",
+                          advice.empty() ? "use " : "", spacing_factor * extra,
+                          (fixed + particle_bytes / std::pow(extra, dimension)) / 1e9);
   } else {
     advice = "the targets alone need more: coarser distance grids, smaller meshes, or a machine with more memory";
   }

@@ -31,6 +31,9 @@ struct Estimate {
   std::int64_t steps_without_mass_scaling = 0;  // with mass scaling: the steps it saves and these
   double memory_bytes = 0;             // peak resident memory of the run's process
   double memory_per_particle = 0;      // bytes, what each particle adds to it
+  // Bytes a particle's stored neighbour pairs take (neighbour, W and dW/dr/r of each slot):
+  // what --low-memory does not hold. 0 for an estimate made with --low-memory.
+  double pair_bytes_per_particle = 0;
   std::int64_t calibration_steps = 0;
   double seconds_per_step = 0;         // the sample's, scaled to the scene's particles
   double setup_seconds = 0;            // placing the particles and building the solver
@@ -99,8 +102,16 @@ struct MemoryBudget {
 };
 MemoryBudget available_memory(const std::filesystem::path& root = "/");
 
+// The peak the same run would have with --low-memory (0 for an estimate made with it): the
+// estimate less 80 % of the stored pairs' bytes. The run without them holds part of that room
+// at its peak for other things (a frame's field copies take the room of the freed pairs): with
+// 80 % the figure is within 2 % (case 3.1, 2-D) and 18 % over (a Taylor bar, 3-D) of the
+// estimate made with --low-memory.
+double low_memory_bytes(const Estimate& estimate);
+
 // One line refusing the run when the estimate's peak memory exceeds the budget: needed,
-// available and what to do; nullopt when it fits.
+// available and what to do (--low-memory first when that alone fits, then the spacing factor
+// that fits); nullopt when it fits.
 // `spacing_factor` is the one the estimate was made with.
 std::optional<std::string> memory_refusal(const Estimate& estimate, const MemoryBudget& budget,
                                           double spacing_factor);
