@@ -105,8 +105,8 @@ MemoryBudget available_memory(const std::filesystem::path& root = "/");
 // The peak the same run would have with --low-memory (0 for an estimate made with it): the
 // estimate less 80 % of the stored pairs' bytes. The run without them holds part of that room
 // at its peak for other things (a frame's field copies take the room of the freed pairs): with
-// 80 % the figure is within 2 % (case 3.1, 2-D) and 18 % over (a Taylor bar, 3-D) of the
-// estimate made with --low-memory.
+// 80 % the figure is 1 % (case 3.1, 2-D) and 18 % (a Taylor bar, 3-D) over the estimate made
+// with --low-memory (docs/performance.md, Memory prediction).
 double low_memory_bytes(const Estimate& estimate);
 
 // One line refusing the run when the estimate's peak memory exceeds the budget: needed,
