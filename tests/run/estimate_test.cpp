@@ -150,16 +150,22 @@ TEST(AvailableMemory, TakesTheTightestOfMemAvailableAndTheCgroupLimits) {
   std::filesystem::remove_all(root);
 }
 
-// The refusal's advice: the smallest spacing factor (in tenths) whose prediction, the fixed
-// part plus the particles' part over factor^dimension, fits 90 % of the budget.
-TEST(MemoryRefusal, NamesNeededAvailableAndASpacingFactorThatFits) {
+// A 2-D scene of 1.92e7 particles at 1.7 kB each and 50 MB besides: 32.7 GB.
+run::Estimate large_plate(double fixed) {
   run::Estimate e;
   e.scene_name = "plate";
   e.dimension = 2;
   e.particles = 1.92e7;
   e.memory_per_particle = 1700;
-  const double fixed = 50e6;
   e.memory_bytes = fixed + e.particles * e.memory_per_particle;
+  return e;
+}
+
+// The refusal's advice: the smallest spacing factor (in tenths) whose prediction, the fixed
+// part plus the particles' part over factor^dimension, fits 90 % of the budget.
+TEST(MemoryRefusal, NamesNeededAvailableAndASpacingFactorThatFits) {
+  const double fixed = 50e6;
+  run::Estimate e = large_plate(fixed);
   EXPECT_FALSE(run::memory_refusal(e, {e.memory_bytes, "--memory-limit"}, 1.0));
   const auto refusal = run::memory_refusal(e, {8e9, "--memory-limit"}, 1.0);
   ASSERT_TRUE(refusal);
@@ -182,13 +188,8 @@ TEST(MemoryRefusal, NamesNeededAvailableAndASpacingFactorThatFits) {
 // --low-memory is offered first when the scene without its stored pairs fits 90 % of the
 // budget, with what it would then need; not when it would not fit.
 TEST(MemoryRefusal, OffersLowMemoryWhenThatAloneFits) {
-  run::Estimate e;
-  e.scene_name = "plate";
-  e.dimension = 2;
-  e.particles = 1.92e7;
-  e.memory_per_particle = 1700;
-  e.pair_bytes_per_particle = 900;
-  e.memory_bytes = 50e6 + e.particles * e.memory_per_particle;  // 32.7 GB; 18.9 GB less 80 % of the pairs
+  run::Estimate e = large_plate(50e6);
+  e.pair_bytes_per_particle = 900;  // 18.9 GB less 80 % of the pairs
   const auto tight = run::memory_refusal(e, {8e9, "--memory-limit"}, 1.0);
   ASSERT_TRUE(tight);
   EXPECT_EQ(tight->find("--low-memory"), std::string::npos) << "18.9 GB does not fit 8: " << *tight;
