@@ -315,12 +315,6 @@ TEST(ParticleOrder, FieldsStayInSceneOrder) {
   EXPECT_TRUE(std::equal(b1.begin(), b1.end(), body.begin(), body.end()));
 }
 
-}  // namespace
-}  // namespace anvil
-
-namespace anvil {
-namespace {
-
 // The list is built again once some particle has moved half the skin (0.2 h) since the last
 // build: a block in free flight at speed v, every particle moving v dt a step, is built again
 // every k steps, k the first count of steps whose travel exceeds 0.1 h; a block at rest
