@@ -185,6 +185,14 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
   const std::size_t room = candidate_room(g, x, owned);
   buffers[0].reserve(room);
   const double* xs = sorted_x_.data()->data();
+  // A neighbouring cell, or row of cells, whose every point lies a cell's edge or more from a
+  // particle holds none of its candidates (the edge is the largest radius): the scan skips it.
+  // The list is the same, in the same order. The reach is the edge plus a margin far above
+  // the round-off of the cells' faces.
+  double extent = 0.0;
+  for (int d = 0; d < Dim; ++d)
+    extent = std::max(extent, std::abs(g.lo[d]) + g.cell * static_cast<double>(g.all[d]));
+  const double reach = g.cell + 1e-12 * extent, reach2 = reach * reach;
   for_each_thread(threads, threaded(owned), [&](int thread, int team) ANVIL_INLINE {
     using namespace lanes;
     const auto t = static_cast<std::size_t>(thread);
@@ -197,29 +205,43 @@ void NeighbourList<Dim>::build(std::span<const Vec> x, std::span<const double> h
     for (std::size_t i = b; i < e; ++i) {
       const auto ci = coords(g, x[i]);
       const double hi = h[i];
+      // How far the particle lies from its cell's lower and upper faces along each axis.
+      std::array<double, Dim> below, above;
+      for (int d = 0; d < Dim; ++d) {
+        const double face = g.lo[d] + static_cast<double>(ci[d] + g.first[d]) * g.cell;
+        below[d] = std::max(0.0, x[i][d] - face);
+        above[d] = std::max(0.0, face + g.cell - x[i][d]);
+      }
       std::array<std::size_t, Dim> c{};
       const std::size_t before = buf.size();
       found = 0;
       // Visit the 3^Dim cells around ci, row by row: the (up to) three cells of a row along
       // the first axis are consecutive in cell order, so their particles are one range of
       // sorted_, visited in the same order as cell by cell, four at a time (lanes.hpp).
-      const std::size_t first = ci[0] > 0 ? ci[0] - 1 : 0;
-      const std::size_t last = std::min(ci[0] + 1, g.dims[0] - 1);
+      const std::size_t first_in_grid = ci[0] > 0 ? ci[0] - 1 : 0;
+      const std::size_t last_in_grid = std::min(ci[0] + 1, g.dims[0] - 1);
       int rows = 1;
       for (int d = 1; d < Dim; ++d) rows *= 3;
       for (int s = 0; s < rows; ++s) {
         int rest = s;
         bool inside = true;
+        double across = 0.0;  // the squared distance to the row's cells across the first axis
         for (int d = 1; d < Dim; ++d) {
-          const long k = static_cast<long>(ci[d]) + rest % 3 - 1;
+          const int step = rest % 3 - 1;
+          const long k = static_cast<long>(ci[d]) + step;
           rest /= 3;
           if (k < 0 || k >= static_cast<long>(g.dims[d])) {
             inside = false;
             break;
           }
           c[d] = static_cast<std::size_t>(k);
+          const double gap = step < 0 ? below[d] : step > 0 ? above[d] : 0.0;
+          across += gap * gap;
         }
-        if (!inside) continue;
+        if (!inside || across >= reach2) continue;
+        std::size_t first = first_in_grid, last = last_in_grid;
+        if (first < ci[0] && across + below[0] * below[0] >= reach2) first = ci[0];
+        if (last > ci[0] && across + above[0] * above[0] >= reach2) last = ci[0];
         c[0] = first;
         const std::size_t k_first = linear(g, c);
         const std::size_t k_end = k_first + (last - first) + 1;

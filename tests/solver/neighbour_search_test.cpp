@@ -145,6 +145,45 @@ TEST(NeighbourSearch, SkinListEqualsBruteForceAfterMoving2D) { compare_with_brut
 TEST(NeighbourSearch, SkinListEqualsBruteForceAfterMoving3D) { compare_with_brute_force<3>(5000, 4, 0.04); }
 
 // The cell order lists every particle once, cell by cell.
+// The candidates themselves against the oracle, with one h for all: then every pair's radius
+// is the cells' edge, and the candidates a particle has in the cells around its own reach out
+// to the edge's full length. The scan skips the neighbouring cells that lie wholly beyond it,
+// so a skip decided a little too early loses candidates here (checked: skipping cells
+// beyond 95 % of the edge fails this test, in 2-D and 3-D).
+template <int Dim>
+void candidates_equal_brute_force(std::size_t n, unsigned seed) {
+  using Vec = typename NeighbourList<Dim>::Vec;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0);
+  std::vector<Vec> x(n);
+  const std::vector<double> h(n, 0.1);
+  for (auto& xi : x)
+    for (int d = 0; d < Dim; ++d) xi[d] = pos(rng);
+  const double support = 2.0, skin = 0.05;
+  NeighbourList<Dim> nl;
+  nl.build(x, h, n, support, skin);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::set<std::uint32_t> expected;
+    for (std::size_t j = 0; j < n; ++j) {
+      // The build's own arithmetic, so that no pair falls on the other side by round-off.
+      const double radius = support * (0.5 * (h[i] + h[j])) + skin;
+      double r2 = 0.0;
+      for (int d = 0; d < Dim; ++d) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+      if (j != i && r2 < radius * radius) expected.insert(static_cast<std::uint32_t>(j));
+    }
+    const std::set<std::uint32_t> got(nl.candidate.begin() + static_cast<std::ptrdiff_t>(nl.offset[i]),
+                                      nl.candidate.begin() + static_cast<std::ptrdiff_t>(nl.offset[i + 1]));
+    ASSERT_EQ(got.size(), nl.offset[i + 1] - nl.offset[i]) << "duplicate candidate of " << i;
+    ASSERT_EQ(got, expected) << "particle " << i;
+    total += got.size();
+  }
+  EXPECT_GT(total, 10 * n) << "the cloud should be dense enough to exercise the cells";
+}
+
+TEST(NeighbourSearch, CandidatesEqualBruteForceToTheCellsEdge2D) { candidates_equal_brute_force<2>(4000, 21); }
+TEST(NeighbourSearch, CandidatesEqualBruteForceToTheCellsEdge3D) { candidates_equal_brute_force<3>(6000, 22); }
+
 TEST(NeighbourSearch, CellOrderIsAPermutation) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(-1.0, 1.0);
