@@ -92,12 +92,35 @@ struct PairScratch {
   std::vector<double> w, f;
 };
 
+// Asks for the cache lines of [begin, begin + bytes).
+ANVIL_LANE void prefetch_lines(const void* begin, std::size_t bytes) {
+  constexpr std::uintptr_t line = 64;
+  const auto end = reinterpret_cast<std::uintptr_t>(begin) + bytes;
+  for (auto a = reinterpret_cast<std::uintptr_t>(begin) & ~(line - 1); a < end; a += line)
+    __builtin_prefetch(reinterpret_cast<const void*>(a));
+}
+
 }  // namespace pair_detail
+
+// The cache lines of particle i's stored pairs (its j, w and f), asked for ahead of their
+// use: the passes take the particles in order, so pairs_of(nl, i) asks for i + 1's while the
+// caller works on i's (2-3 % of the 3-D step, docs/performance.md).
+template <int Dim>
+ANVIL_LANE void prefetch_pairs(const NeighbourList<Dim>& nl, std::size_t i) {
+  if (i >= nl.count.size()) return;
+  using pair_detail::prefetch_lines;
+  const std::size_t b = nl.begin(i), n = nl.count[i];
+  prefetch_lines(nl.j.data() + b, n * sizeof(std::uint32_t));
+  prefetch_lines(nl.w.data() + b, n * sizeof(double));
+  prefetch_lines(nl.f.data() + b, n * sizeof(double));
+}
 
 template <int Dim>
 ANVIL_LANE typename NeighbourList<Dim>::Pairs pairs_of(const NeighbourList<Dim>& nl, std::size_t i) {
-  if (nl.store_pairs) return {nl.j.data() + nl.begin(i), nl.w.data() + nl.begin(i), nl.f.data() + nl.begin(i),
-                              nl.count[i]};
+  if (nl.store_pairs) {
+    prefetch_pairs(nl, i + 1);
+    return {nl.j.data() + nl.begin(i), nl.w.data() + nl.begin(i), nl.f.data() + nl.begin(i), nl.count[i]};
+  }
   static thread_local pair_detail::PairScratch scratch;
   const std::size_t candidates = nl.offset[i + 1] - nl.offset[i];
   if (scratch.j.size() < candidates) {
