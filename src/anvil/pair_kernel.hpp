@@ -104,7 +104,7 @@ ANVIL_LANE void prefetch_lines(const void* begin, std::size_t bytes) {
 
 // The cache lines of particle i's stored pairs (its j, w and f), asked for ahead of their
 // use: the passes take the particles in order, so pairs_of(nl, i) asks for i + 1's while the
-// caller works on i's (2-3 % of the 3-D step, docs/performance.md).
+// caller works on i's (the A/B figures are in docs/performance.md).
 template <int Dim>
 ANVIL_LANE void prefetch_pairs(const NeighbourList<Dim>& nl, std::size_t i) {
   if (i >= nl.count.size()) return;
