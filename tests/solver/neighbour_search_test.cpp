@@ -144,7 +144,6 @@ TEST(NeighbourSearch, EqualsBruteForce3D) { compare_with_brute_force<3>(5000, 2,
 TEST(NeighbourSearch, SkinListEqualsBruteForceAfterMoving2D) { compare_with_brute_force<2>(5000, 3, 0.04); }
 TEST(NeighbourSearch, SkinListEqualsBruteForceAfterMoving3D) { compare_with_brute_force<3>(5000, 4, 0.04); }
 
-// The cell order lists every particle once, cell by cell.
 // The candidates themselves against the oracle, with one h for all: then every pair's radius
 // is the cells' edge, and the candidates a particle has in the cells around its own reach out
 // to the edge's full length. The scan skips the neighbouring cells that lie wholly beyond it,
@@ -184,6 +183,7 @@ void candidates_equal_brute_force(std::size_t n, unsigned seed) {
 TEST(NeighbourSearch, CandidatesEqualBruteForceToTheCellsEdge2D) { candidates_equal_brute_force<2>(4000, 21); }
 TEST(NeighbourSearch, CandidatesEqualBruteForceToTheCellsEdge3D) { candidates_equal_brute_force<3>(6000, 22); }
 
+// The cell order lists every particle once, cell by cell.
 TEST(NeighbourSearch, CellOrderIsAPermutation) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(-1.0, 1.0);
