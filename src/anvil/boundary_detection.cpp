@@ -11,8 +11,9 @@ namespace anvil {
 template <int Dim>
 void detect_boundary(Particles<Dim>& p, const NeighbourList<Dim>& nl, const BoundaryPart& part) {
   const std::vector<double>& volume = volumes(p);
+  const auto scan = boundary_detail::scan(p, nl, part);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
-    boundary_detail::detect_particle(p, nl, pairs_of(nl, i), volume.data(), part, i);
+    boundary_detail::detect_particle(p, nl, pairs_of(nl, i), volume.data(), part, scan, i);
   });
 }
 

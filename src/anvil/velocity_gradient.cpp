@@ -56,9 +56,11 @@ ANVIL_LANE void rates_of_particle(Particles<Dim>& p, const typename NeighbourLis
 template <int Dim, class K>
 void velocity_gradient_and_continuity(Particles<Dim>& p, const K& kernel, const BoundaryPart* boundary) {
   const std::vector<double>& volume = volumes(p);
+  boundary_detail::Scan<Dim> scan;
+  if (boundary) scan = boundary_detail::scan(p, kernel.nl, *boundary);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     const auto pairs = pairs_of(kernel.nl, i);
-    if (boundary) boundary_detail::detect_particle(p, kernel.nl, pairs, volume.data(), *boundary, i);
+    if (boundary) boundary_detail::detect_particle(p, kernel.nl, pairs, volume.data(), *boundary, scan, i);
     rates_of_particle(p, pairs, volume.data(), kernel.row(i), i);
   });
 }
@@ -73,10 +75,12 @@ void kernel_correction_and_rates(Particles<Dim>& p, const NeighbourList<Dim>& nl
   rk_detail::prepare(rk, p.owned);
   const std::vector<double>& volume = volumes(p);
   const CorrectedKernel<Dim> kernel{nl, rk};
+  boundary_detail::Scan<Dim> scan;
+  if (boundary) scan = boundary_detail::scan(p, nl, *boundary);
   for_each_particle(p.owned, [&](std::size_t i) ANVIL_INLINE {
     const auto pairs = pairs_of(nl, i);  // evaluated once for the three loops over them
     rk_detail::correct_particle(i, p, nl, pairs, volume.data(), max_condition, rk);
-    if (boundary) boundary_detail::detect_particle(p, nl, pairs, volume.data(), *boundary, i);
+    if (boundary) boundary_detail::detect_particle(p, nl, pairs, volume.data(), *boundary, scan, i);
     rates_of_particle(p, pairs, volume.data(), kernel.row(i), i);
   });
   rk_detail::count_fallbacks(rk);
