@@ -65,9 +65,7 @@ Scan<Dim> scan(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Boun
   }
   bool any = false;
   Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  double h_max = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
-    h_max = std::max(h_max, p.h[j]);
     if (!(pen[j] > 0.0)) continue;
     any = true;
     lo = lo.cwiseMin(p.x[j]);
@@ -76,7 +74,7 @@ Scan<Dim> scan(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Boun
   if (!any) return s;
   // A pair lies within support * h_ij <= support * h_max; the margin covers the round-off of
   // the pair test against the box's.
-  const double reach = nl.evaluation().support * h_max * (1.0 + 1e-9);
+  const double reach = nl.evaluation().support * nl.evaluation().h_max * (1.0 + 1e-9);
   s.penetration = pen.data();
   s.lo = lo - Vec::Constant(reach);
   s.hi = hi + Vec::Constant(reach);

@@ -381,7 +381,8 @@ void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const
   const std::size_t owned = offset.size() - 1;
   // One smoothing length for all (one body, or bodies alike): no h_j to read per pair.
   const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
-  evaluation_ = {x.data()->data(), h.data(), kernel, support_, h.empty() || *h_min == *h_max};
+  evaluation_ = {x.data()->data(), h.data(), kernel, support_, h.empty() || *h_min == *h_max,
+                 h.empty() ? 0.0 : *h_max};
   w_self.resize(owned);
   for (std::size_t i = 0; i < owned; ++i) w_self[i] = kernel_value(kernel, Dim, 0.0, h[i]);
   if (!store_pairs) {

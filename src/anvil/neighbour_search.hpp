@@ -79,6 +79,7 @@ struct NeighbourList {
     KernelType kernel = KernelType::cubic_spline;
     double support = 2.0;
     bool uniform_h = true;  // one h for all: the pair loop reads no h_j
+    double h_max = 0.0;     // the largest h: every pair lies within support * h_max
   };
   const Evaluation& evaluation() const { return evaluation_; }
   // Bytes held, for the memory figures: the per-slot arrays (candidate, j, w, f) and the
