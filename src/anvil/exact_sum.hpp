@@ -6,10 +6,11 @@
 // are such sums over the particles, so history.csv has the same bits for any number of
 // threads and ranks. A non-finite term makes the sum NaN or infinite, as in floating point.
 //
-// Cost: a term is a frexp, two shifts and three integer additions; the accumulator is 600
-// bytes.
+// Cost: a term is a few bit operations, two shifts and three integer additions; the
+// accumulator is 600 bytes.
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -29,15 +30,18 @@ class ExactSum {
       return;
     }
     if (++count_ >= normalise_after) normalise();
-    int e = 0;
-    const double m = std::frexp(x, &e);  // x = m 2^e, 0.5 <= |m| < 1
-    const auto mantissa = static_cast<std::int64_t>(std::ldexp(m, 53));  // exact, |.| < 2^53
-    const int q = e - 53 + offset;  // the exponent of the mantissa's lowest bit, from the offset
-    // |mantissa| 2^(q % 32) in three 32-bit digits, from its low and high 32 bits.
-    const auto a = static_cast<std::uint64_t>(mantissa < 0 ? -mantissa : mantissa);
+    // |x| = a 2^(q - offset), a < 2^53 an integer, read from x's bits: a normal number's
+    // 52 fraction bits under its implicit leading 1, its biased exponent less 1075; a
+    // subnormal's fraction times 2^-1074.
+    const auto bits = std::bit_cast<std::uint64_t>(x);
+    const auto biased = static_cast<int>(bits >> 52 & 0x7ffu);
+    const std::uint64_t fraction = bits & ((std::uint64_t{1} << 52) - 1);
+    const std::uint64_t a = biased != 0 ? fraction | std::uint64_t{1} << 52 : fraction;
+    const int q = (biased != 0 ? biased : 1) - 1075 + offset;  // the exponent of a's lowest bit
+    // a 2^(q % 32) in three 32-bit digits, from its low and high 32 bits.
     const int shift = q % 32;
     const std::uint64_t low = (a & 0xffffffffu) << shift, high = (a >> 32) << shift;  // < 2^64, < 2^53
-    const std::int64_t sign = mantissa < 0 ? -1 : 1;
+    const std::int64_t sign = bits >> 63 != 0 ? -1 : 1;
     const auto b = static_cast<std::size_t>(q / 32);
     bin_[b] += sign * static_cast<std::int64_t>(low & 0xffffffffu);
     bin_[b + 1] += sign * static_cast<std::int64_t>((low >> 32) + (high & 0xffffffffu));
