@@ -1,7 +1,10 @@
+#include "anvil/isa.hpp"
+#include "anvil/lanes.hpp"
 #include "anvil/passes.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace anvil {
@@ -23,27 +26,75 @@ PenaltyOscillator penalty_oscillator(const Particles<Dim>& p, std::size_t i, dou
 // (times the same safety factor) keeps the penalty from ever destabilising the step,
 // whatever factors the scene chooses. A particle's inertia scaled by s (mass scaling) has
 // c_L / sqrt(s), omega / sqrt(s) and zeta / sqrt(s).
+namespace {
+
+// The bound of four particles at a time, each lane one particle: the arithmetic of
+// penalty_oscillator and of the scalar expressions above, operation for operation, so each
+// particle's bound has the same bits as one computed alone, and the minimum (exact, in any
+// order) is the same.
+struct Bounds {
+  double G, E;
+  const PenaltyContact* contact;
+  const std::vector<double>* mass_scale;
+};
+
+template <int Dim>
+ANVIL_LANE lanes::D4 particle_bounds(const Particles<Dim>& p, lanes::U4 i, const Bounds& b) {
+  using namespace lanes;
+  const D4 c = gather(p.c.data(), i), rho = gather(p.rho.data(), i), h = gather(p.h.data(), i);
+  const auto v = gather_rows<Dim>(p.v.data()->data(), i, Dim);
+  D4 v2 = v[0] * v[0];
+  for (int d = 1; d < Dim; ++d) v2 += v[d] * v[d];
+  // A scale of 1 divides by 1, which changes no bit: skipped.
+  const D4 slower = b.mass_scale ? lanes::sqrt(gather(b.mass_scale->data(), i)) : splat(1.0);
+  D4 cl = lanes::sqrt(c * c + (4.0 * b.G) / (3.0 * rho));
+  if (b.mass_scale) cl /= slower;
+  D4 dt = h / (cl + lanes::sqrt(v2));
+  if (b.contact) {
+    const D4 spacing = gather(p.spacing.data(), i), m = gather(p.m.data(), i);
+    const D4 area = Dim == 2 ? spacing : spacing * spacing;
+    const D4 k = b.contact->depth_factor * b.E * area / h;
+    const D4 damping = b.contact->rate_factor * rho * lanes::sqrt(b.E / rho) * area;
+    D4 omega = lanes::sqrt(k / m);
+    D4 zeta = damping / (2.0 * m * omega);
+    if (b.mass_scale) {
+      omega /= slower;
+      zeta /= slower;
+    }
+    const D4 bound = 2.0 / omega * (lanes::sqrt(1.0 + zeta * zeta) - zeta);
+    dt = select((omega > 0.0) & (bound < dt), bound, dt);
+  }
+  return dt;
+}
+
+}  // namespace
+
 template <int Dim>
 double stable_time_step(const Particles<Dim>& p, const std::vector<Material>& materials,
                         double cfl, const PenaltyContact* contact, const std::vector<double>* mass_scale) {
-  double dt = std::numeric_limits<double>::infinity();
+  constexpr double none = std::numeric_limits<double>::infinity();
+  double dt = none;
+  std::vector<double> least(static_cast<std::size_t>(omp_get_max_threads()), none);
   for (const auto& body : p.bodies) {
     const Material& mat = materials[static_cast<std::size_t>(body.material)];
-    const double G = mat.shear_modulus;
-    const double E = youngs_modulus(mat);
-#pragma omp parallel for schedule(static) reduction(min : dt) if (threaded(p.owned))
-    for (std::size_t i = body.begin; i < body.end; ++i) {
-      const double slower = mass_scale ? std::sqrt((*mass_scale)[i]) : 1.0;
-      const double cl = std::sqrt(p.c[i] * p.c[i] + 4.0 * G / (3.0 * p.rho[i])) / slower;
-      dt = std::min(dt, p.h[i] / (cl + p.v[i].norm()));
-      if (contact) {
-        PenaltyOscillator o = penalty_oscillator(p, i, E, *contact);
-        o.omega /= slower;
-        o.zeta /= slower;
-        if (o.omega > 0.0) dt = std::min(dt, 2.0 / o.omega * (std::sqrt(1.0 + o.zeta * o.zeta) - o.zeta));
+    const Bounds bounds{mat.shear_modulus, youngs_modulus(mat), contact, mass_scale};
+    const std::size_t n = body.end - body.begin;
+    for_each_thread(omp_get_max_threads(), threaded(p.owned), [&](int thread, int team) ANVIL_INLINE {
+      using namespace lanes;
+      const auto t = static_cast<std::size_t>(thread);
+      const std::size_t first = body.begin + n * t / static_cast<std::size_t>(team);
+      const std::size_t last = body.begin + n * (t + 1) / static_cast<std::size_t>(team);
+      D4 low = splat(none);
+      for (std::size_t i = first; i < last; i += width) {
+        U4 lane;  // past the end, the last particle again: the minimum is the same
+        for (int l = 0; l < width; ++l) lane[l] = static_cast<std::uint32_t>(std::min(i + l, last - 1));
+        const D4 bound = particle_bounds(p, lane, bounds);
+        low = select(bound < low, bound, low);
       }
-    }
+      for (int l = 0; l < width; ++l) least[t] = std::min(least[t], low[l]);
+    });
   }
+  for (const double d : least) dt = std::min(dt, d);
   return cfl * dt;
 }
 

@@ -4,13 +4,18 @@
 // against the closed form of the central-difference limit of a damped oscillator and by
 // integrating that oscillator with the solver's kick-drift-kick leapfrog just under and just
 // over the step returned.
+#include "anvil/isa.hpp"
 #include "anvil/passes.hpp"
 #include "support.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
 
 namespace anvil {
 namespace {
@@ -48,6 +53,96 @@ TEST(TimeStep, LatticeAtRestGivesCflTimesHOverLongitudinalSpeed2D) {
 TEST(TimeStep, LatticeAtRestGivesCflTimesHOverLongitudinalSpeed3D) {
   lattice_at_rest_gives_cfl_h_over_cl<3>();
 }
+
+// One particle's bound, written as the plain expressions of time_step.cpp's header: the
+// oracle of the pass, which takes four particles at a time.
+template <int Dim>
+double one_particle_bound(const Particles<Dim>& p, std::size_t i, const Material& mat,
+                          const PenaltyContact& contact, const std::vector<double>& mass_scale) {
+  const double slower = std::sqrt(mass_scale[i]);
+  const double cl = std::sqrt(p.c[i] * p.c[i] + 4.0 * mat.shear_modulus / (3.0 * p.rho[i])) / slower;
+  double dt = p.h[i] / (cl + p.v[i].norm());
+  PenaltyOscillator o = penalty_oscillator(p, i, youngs_modulus(mat), contact);
+  o.omega /= slower;
+  o.zeta /= slower;
+  if (o.omega > 0.0) dt = std::min(dt, 2.0 / o.omega * (std::sqrt(1.0 + o.zeta * o.zeta) - o.zeta));
+  return dt;
+}
+
+// Every particle's bound, to the bit, whichever lane of four, thread and instruction set it
+// falls to: over 4096 particles (threaded; the last block short) in two bodies of different
+// stiffness, each state, smoothing length and inertia scale drawn at random. Particle k is
+// made the least bounded twice: by its speed (the CFL limit), and by a small mass (the
+// penalty's limit); the pass must return cfl times the oracle's bound, with contact and
+// without.
+template <int Dim>
+void every_particle_bound_to_the_bit() {
+  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
+  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), rho0);
+  ASSERT_GT(p.size(), 4096u);
+  ASSERT_NE(p.size() % 4, 0u);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> mass_scale(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.rho[i] = rho0 * (0.9 + 0.2 * u(rng));
+    p.c[i] = c0 * (0.8 + 0.4 * u(rng));
+    p.h[i] = dx * (1.2 + 0.8 * u(rng));
+    for (int d = 0; d < Dim; ++d) p.v[i][d] = 200.0 * (u(rng) - 0.5);
+    mass_scale[i] = 1.0 + 99.0 * u(rng);
+  }
+  const std::size_t split = p.size() / 3;
+  Material soft = test::steel();
+  soft.shear_modulus = 0.3 * G;
+  const std::vector<Material> materials = {test::steel(), soft};
+  p.bodies = {{0, split, 0}, {split, p.size(), 1}};
+  const auto material = [&](std::size_t i) -> const Material& { return materials[i < split ? 0 : 1]; };
+  PenaltyContact contact;
+  contact.rate_factor = 3.0;
+  PenaltyContact no_penalty;  // the oracle without contact: no spring, no dashpot
+  no_penalty.rate_factor = 0.0;
+  no_penalty.depth_factor = 0.0;
+  const auto least_bound = [&](const PenaltyContact& c) {
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      least = std::min(least, one_particle_bound(p, i, material(i), c, mass_scale));
+    return least;
+  };
+
+  const Isa isa_before = active_isa();
+  const int threads_before = omp_get_max_threads();
+  int checked = 0;
+  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
+    if (!cpu_supports(isa)) continue;
+    use_isa(isa);
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      for (std::size_t k = 0; k < p.size(); k += k + 8 < p.size() ? 61 : 1) {
+        const auto v = p.v[k];
+        const double m = p.m[k];
+        p.v[k] = Particles<Dim>::Vec::Constant(1e6);
+        ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
+        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
+            << "particle " << k << " by its speed, " << isa_name(isa) << ", " << threads << " threads";
+        EXPECT_EQ(stable_time_step(p, materials, cfl, nullptr, &mass_scale), cfl * least_bound(no_penalty))
+            << "particle " << k << " without contact, " << isa_name(isa) << ", " << threads << " threads";
+        p.v[k] = v;
+        p.m[k] = 1e-8 * m;
+        ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
+        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
+            << "particle " << k << " by its penalty, " << isa_name(isa) << ", " << threads << " threads";
+        p.m[k] = m;
+        ++checked;
+      }
+    }
+  }
+  use_isa(isa_before);
+  omp_set_num_threads(threads_before);
+  EXPECT_GE(checked, 2 * 70);
+}
+
+TEST(TimeStep, EveryParticlesBoundToTheBitIn2D) { every_particle_bound_to_the_bit<2>(); }
+TEST(TimeStep, EveryParticlesBoundToTheBitIn3D) { every_particle_bound_to_the_bit<3>(); }
 
 // One particle moving at 300 m/s (components 180, -240) sets the step; so does, at rest, one
 // compressed particle with the faster sound speed of its state.
