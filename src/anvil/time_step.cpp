@@ -26,12 +26,12 @@ PenaltyOscillator penalty_oscillator(const Particles<Dim>& p, std::size_t i, dou
 // (times the same safety factor) keeps the penalty from ever destabilising the step,
 // whatever factors the scene chooses. A particle's inertia scaled by s (mass scaling) has
 // c_L / sqrt(s), omega / sqrt(s) and zeta / sqrt(s).
+//
+// Four particles at a time, each lane one particle, with the operations of penalty_oscillator
+// and of these formulas in the same order: each particle's bound has the bits it has computed
+// alone (the oracle of time_step_test.cpp), and their minimum is exact in any order.
 namespace {
 
-// The bound of four particles at a time, each lane one particle: the arithmetic of
-// penalty_oscillator and of the scalar expressions above, operation for operation, so each
-// particle's bound has the same bits as one computed alone, and the minimum (exact, in any
-// order) is the same.
 struct Bounds {
   double G, E;
   const PenaltyContact* contact;
