@@ -383,8 +383,16 @@ void NeighbourList<Dim>::evaluate_kernel(std::span<const Vec> x, std::span<const
   const auto [h_min, h_max] = std::minmax_element(h.begin(), h.end());
   evaluation_ = {x.data()->data(), h.data(), kernel, support_, h.empty() || *h_min == *h_max,
                  h.empty() ? 0.0 : *h_max};
+  // W(0, h_i): evaluated once for each run of equal h (every particle of a body shares one).
   w_self.resize(owned);
-  for (std::size_t i = 0; i < owned; ++i) w_self[i] = kernel_value(kernel, Dim, 0.0, h[i]);
+  double last_h = 0.0, last_w = 0.0;
+  for (std::size_t i = 0; i < owned; ++i) {
+    if (i == 0 || h[i] != last_h) {
+      last_h = h[i];
+      last_w = kernel_value(kernel, Dim, 0.0, last_h);
+    }
+    w_self[i] = last_w;
+  }
   if (!store_pairs) {
     release(j);
     release(w);
