@@ -19,6 +19,7 @@ anvil_add_test(solver_step_schedule_test SOURCES step_schedule_test.cpp LIBS anv
 anvil_add_test(solver_constitutive_path_test SOURCES constitutive_path_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_time_step_test SOURCES time_step_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_stress_rate_test SOURCES stress_rate_test.cpp LIBS anvil::solver)
+anvil_add_test(solver_plasticity_test SOURCES plasticity_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_xsph_test SOURCES xsph_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_artificial_stress_test SOURCES artificial_stress_test.cpp LIBS anvil::solver)
 anvil_add_test(solver_heating_test SOURCES heating_test.cpp LIBS anvil::solver)
