@@ -6,13 +6,18 @@
 //   p = rho0 c0^2 mu + Gamma0 rho0 e                                             (mu <= 0),
 // with the isentropic sound speed c^2 = dp/drho|_e + p / rho^2 dp/de|_rho taken here by a
 // central difference of that p, and bounded below by c0.
+#include "anvil/isa.hpp"
+#include "anvil/materials/equation_of_state.hpp"
 #include "anvil/passes.hpp"
 #include "support.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <string>
 
 namespace anvil {
@@ -127,6 +132,64 @@ TEST(Pressure, MieGruneisenAtTheReferenceDensity) {
   EXPECT_NEAR(p.p[1], mg.gamma0 * 7850.0 * 2e5, 1e-15 * 3.2e9);
   const double c = std::sqrt(mg.c0 * mg.c0 + mg.gamma0 * mg.gamma0 * 2e5);
   EXPECT_NEAR(p.c[1], c, 1e-15 * c);
+}
+
+// The pass takes four Mie-Gruneisen particles at a time: each particle's p and c must have
+// the bits of pressure() and sound_speed() for it, whichever lane, thread count and
+// instruction set it falls to, over a few thousand random states in compression and tension
+// (threaded, the last block short) in two bodies of different metals.
+template <int Dim>
+void mie_gruneisen_pass_equals_the_functions_to_the_bit() {
+  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
+  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), 7850.0);
+  ASSERT_GT(p.size(), 4096u);
+  ASSERT_NE(p.size() % 4, 0u);
+  const std::size_t split = p.size() / 3;
+  const std::vector<Material> metals = {test::steel(), test::copper()};
+  p.bodies = {{0, split, 0}, {split, p.size(), 1}};
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> mu(-0.05, 0.2), e(-1e4, 5e5);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.rho[i] = metals[i < split ? 0 : 1].density * (1.0 + mu(rng));
+    p.e[i] = e(rng);
+  }
+  p.rho[7] = metals[0].density;  // exactly the reference density
+  const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  const Isa isa_before = active_isa();
+  const int threads_before = omp_get_max_threads();
+  int runs = 0;
+  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
+    if (!cpu_supports(isa)) continue;
+    use_isa(isa);
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      p.p.assign(p.size(), -1.0);
+      p.c.assign(p.size(), -1.0);
+      update_pressure(p, metals);
+      int differing = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Material& mat = metals[i < split ? 0 : 1];
+        const auto& eos = std::get<MieGruneisenEos>(mat.eos);
+        const double pi = pressure(eos, mat.density, p.rho[i], p.e[i]);
+        const double ci = sound_speed(eos, mat.density, p.rho[i], p.e[i]);
+        if ((!same(p.p[i], pi) || !same(p.c[i], ci)) && ++differing <= 3)
+          ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
+                        << " threads: p " << p.p[i] << " against " << pi << ", c " << p.c[i] << " against " << ci;
+      }
+      EXPECT_EQ(differing, 0);
+      ++runs;
+    }
+  }
+  use_isa(isa_before);
+  omp_set_num_threads(threads_before);
+  EXPECT_GE(runs, 2);
+}
+
+TEST(Pressure, MieGruneisenPassEqualsTheFunctionsToTheBit2D) {
+  mie_gruneisen_pass_equals_the_functions_to_the_bit<2>();
+}
+TEST(Pressure, MieGruneisenPassEqualsTheFunctionsToTheBit3D) {
+  mie_gruneisen_pass_equals_the_functions_to_the_bit<3>();
 }
 
 }  // namespace
