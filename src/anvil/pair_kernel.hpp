@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace anvil {
@@ -32,13 +33,17 @@ namespace pair_detail {
 // Particle i's candidates within support at the positions of the list's evaluation, in
 // candidate order, into j, w and f (room for all of i's candidates); returns how many.
 //
-// Four candidates at a time (lanes.hpp). Compaction: each lane is written to the next free
-// slot, which only advances for a pair within support (the test of a build without skin),
-// so the kept pairs stay in candidate order and the slot never passes the candidate being
-// read. W and dW/dr / r take one division by r, and one by h_ij only in a block where some
-// h_j differs from h_i (most pairs share h, one per body: 0.5 (h_i + h_i) is h_i exactly, so
-// the division once per particle gives the same bits, as does the support radius of h_i for
-// all when every particle has the same h).
+// Two loops, four lanes at a time (lanes.hpp). The first keeps the candidates within support
+// (the test of a build without skin) and their r^2: each lane is written to the next free
+// slot, which only advances for a kept pair, so the pairs stay in candidate order and the
+// slot never passes the candidate being read (r^2 waits in f). The second evaluates W and
+// dW/dr / r of the kept pairs only, whole blocks at a time: the square root, the divisions
+// and the kernel's polynomial are not spent on the candidates a skin adds. Each pair's
+// arithmetic is its own lane's, so the grouping changes no bit. W and dW/dr / r take one
+// division by r, and one by h_ij only in a block where some h_j differs from h_i (most
+// pairs share h, one per body: 0.5 (h_i + h_i) is h_i exactly, so the division once per
+// particle gives the same bits, as does the support radius of h_i for all when every
+// particle has the same h).
 template <int Dim, class Kernel>
 ANVIL_LANE std::size_t evaluate_particle(const NeighbourList<Dim>& nl, std::size_t i, std::uint32_t* j,
                                          double* w, double* f) {
@@ -46,9 +51,8 @@ ANVIL_LANE std::size_t evaluate_particle(const NeighbourList<Dim>& nl, std::size
   const auto& at = nl.evaluation();
   const double* xs = at.x;
   const double hi = at.h[i];
-  const double inv_hi = 1.0 / hi;
   const std::uint32_t* candidate = nl.candidate.data();
-  std::size_t slot = 0;
+  std::size_t kept = 0;
   const std::size_t end = nl.offset[i + 1];
   for (std::size_t k = nl.offset[i]; k < end; k += width) {
     const Block b = block(candidate + k, end - k, static_cast<std::uint32_t>(i));
@@ -58,14 +62,25 @@ ANVIL_LANE std::size_t evaluate_particle(const NeighbourList<Dim>& nl, std::size
       const D4 dx = xs[i * Dim + static_cast<std::size_t>(d)] - xj[d];
       r2 = d == 0 ? dx * dx : r2 + dx * dx;
     }
-    const D4 r = lanes::sqrt(r2);
-    D4 inv_h = splat(inv_hi), radius = splat(at.support * hi);
+    D4 radius = splat(at.support * hi);
+    if (!at.uniform_h) radius = at.support * (0.5 * (hi + gather(at.h, b.j)));
+    const M4 keep = b.valid & (r2 < radius * radius);
+    const int lanes_here = static_cast<int>(std::min<std::size_t>(width, end - k));
+    for (int l = 0; l < lanes_here; ++l) {
+      j[kept] = b.j[l];
+      f[kept] = r2[l];
+      kept += static_cast<std::size_t>(keep[l] & 1);
+    }
+  }
+  const double inv_hi = 1.0 / hi;
+  for (std::size_t k = 0; k < kept; k += width) {
+    const std::size_t here = std::min<std::size_t>(width, kept - k);
+    const D4 r = lanes::sqrt(load(f + k, kept - k));  // +0 past the last pair: not stored
+    D4 inv_h = splat(inv_hi);
     if (!at.uniform_h) {
-      const D4 hj = gather(at.h, b.j);
-      const D4 hij = 0.5 * (hi + hj);
-      radius = at.support * hij;
+      const D4 hj = gather(at.h, block(j + k, kept - k, static_cast<std::uint32_t>(i)).j);
       const M4 same_h = hj == hi;
-      if (any(~same_h)) inv_h = select(same_h, inv_h, 1.0 / hij);
+      if (any(~same_h)) inv_h = select(same_h, inv_h, 1.0 / (0.5 * (hi + hj)));
     }
     const D4 q = r * inv_h;
     D4 scale = Kernel::sigma * inv_h;
@@ -74,16 +89,17 @@ ANVIL_LANE std::size_t evaluate_particle(const NeighbourList<Dim>& nl, std::size
     const D4 inv_r = select(r > 0.0, 1.0 / r, zero());
     const D4 wk = scale * Kernel::shape(q);
     const D4 fk = scale * inv_h * Kernel::shape_derivative(q) * inv_r;
-    const M4 keep = b.valid & (r2 < radius * radius);
-    const int lanes_here = static_cast<int>(std::min<std::size_t>(width, end - k));
-    for (int l = 0; l < lanes_here; ++l) {
-      j[slot] = b.j[l];
-      w[slot] = wk[l];
-      f[slot] = fk[l];
-      slot += static_cast<std::size_t>(keep[l] & 1);
+    if (here == width) {
+      std::memcpy(w + k, &wk, sizeof wk);
+      std::memcpy(f + k, &fk, sizeof fk);
+    } else {
+      for (std::size_t l = 0; l < here; ++l) {
+        w[k + l] = wk[l];
+        f[k + l] = fk[l];
+      }
     }
   }
-  return slot;
+  return kept;
 }
 
 // One particle's pairs, evaluated: the thread's scratch.

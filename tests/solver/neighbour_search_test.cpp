@@ -3,12 +3,14 @@
 // without a Verlet skin: a list built with skin s stays exact while no particle has moved more
 // than s / 2.
 #include "anvil/neighbour_search.hpp"
+#include "anvil/isa.hpp"
 #include "anvil/kernels.hpp"
 #include "anvil/pair_kernel.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -137,6 +139,71 @@ TEST(NeighbourSearch, EvaluatedPairsAreTheStored2D) {
 TEST(NeighbourSearch, EvaluatedPairsAreTheStored3D) {
   evaluated_pairs_are_the_stored<3>(23, false, KernelType::cubic_spline);
   evaluated_pairs_are_the_stored<3>(24, true, KernelType::wendland_c2);
+}
+
+// The refresh evaluates the kept pairs four at a time (pair_kernel.hpp): each pair's W and
+// dW/dr / r must have the bits of that pair evaluated alone, by the operations the header
+// states in scalar arithmetic, whichever lane and instruction set it falls to; for both
+// kernels, one h for all and h varying, after the particles have moved within the skin.
+template <int Dim, class Kernel>
+void each_pair_evaluated_as_alone(unsigned seed, bool uniform_h, KernelType kernel) {
+  using Vec = typename NeighbourList<Dim>::Vec;
+  const std::size_t n = 3000;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.15), unit(-0.01, 0.01);
+  std::vector<Vec> x(n);
+  std::vector<double> h(n, 0.1);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = pos(rng);
+    if (!uniform_h) h[i] = i % 3 == 0 ? 0.1 : hs(rng);  // some pairs share h, some do not
+  }
+  x[1] = x[2];  // coincident: no gradient
+  const Isa before = active_isa();
+  int compared = 0;
+  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
+    if (!cpu_supports(isa)) continue;
+    use_isa(isa);
+    NeighbourList<Dim> nl;
+    std::vector<Vec> moved = x;
+    nl.build(moved, h, n, 2.0, 0.05);
+    for (auto& xi : moved)
+      for (int d = 0; d < Dim; ++d) xi[d] += unit(rng);
+    nl.evaluate_kernel(moved, h, kernel);
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+        const std::size_t j = nl.j[k];
+        double r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          const double dx = moved[i][d] - moved[j][d];
+          r2 = d == 0 ? dx * dx : r2 + dx * dx;
+        }
+        const double r = std::sqrt(r2);
+        const double inv_h = h[j] == h[i] ? 1.0 / h[i] : 1.0 / (0.5 * (h[i] + h[j]));
+        const double q = r * inv_h;
+        double scale = Kernel::sigma * inv_h;
+        for (int d = 1; d < Dim; ++d) scale *= inv_h;
+        const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+        const double w = scale * Kernel::shape(q);
+        const double f = scale * inv_h * Kernel::shape_derivative(q) * inv_r;
+        ASSERT_EQ(std::memcmp(&nl.w[k], &w, sizeof w), 0) << "W of " << i << "-" << j << ", " << isa_name(isa);
+        ASSERT_EQ(std::memcmp(&nl.f[k], &f, sizeof f), 0) << "F of " << i << "-" << j << ", " << isa_name(isa);
+        ++pairs;
+      }
+    EXPECT_GT(pairs, 10 * n);
+    ++compared;
+  }
+  use_isa(before);
+  EXPECT_GE(compared, 1);
+}
+
+TEST(NeighbourSearch, EachPairEvaluatedAsAlone2D) {
+  each_pair_evaluated_as_alone<2, WendlandC2Kernel<2>>(31, true, KernelType::wendland_c2);
+  each_pair_evaluated_as_alone<2, CubicSplineKernel<2>>(32, false, KernelType::cubic_spline);
+}
+TEST(NeighbourSearch, EachPairEvaluatedAsAlone3D) {
+  each_pair_evaluated_as_alone<3, CubicSplineKernel<3>>(33, true, KernelType::cubic_spline);
+  each_pair_evaluated_as_alone<3, WendlandC2Kernel<3>>(34, false, KernelType::wendland_c2);
 }
 
 TEST(NeighbourSearch, EqualsBruteForce2D) { compare_with_brute_force<2>(5000, 1, 0.0); }
