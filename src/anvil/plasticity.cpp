@@ -13,11 +13,6 @@
 
 namespace anvil {
 
-// J2 return map after the stress update (method.md section 1): the strength model is chosen
-// once per body. The map accumulates the equivalent plastic strain, its rate (for
-// heating.cpp and the output) and the plastic work V sigma_y dep of the step, which it
-// returns: summed exactly over all ranks' particles (exact_sum.hpp), so every rank returns
-// the same bits.
 namespace {
 
 // The radial return of an elastic-perfectly plastic body (strength.cpp's radial_return and
@@ -47,8 +42,8 @@ ExactSum radial_return_lanes(Particles<Dim>& p, std::size_t begin, std::size_t e
       const D4 zz = Dim == 2 ? s[3] * s[3] : s[2] * s[2];
       const D4 yz = Dim == 2 ? z : s[4] * s[4], xz = Dim == 2 ? z : s[5] * s[5];
       const D4 e[9] = {xx, xy, xz, xy, yy, yz, xz, yz, zz};
-      // Eigen's order for nine entries: pairs (0,1), (2,3), (4,5), (6,7) added as a tree,
-      // their two lanes added, then entry 8.
+      // Eigen's order for nine entries: the two-entry packets (0, 1), (2, 3), (4, 5) and
+      // (6, 7) added lane by lane as a tree, the two lanes added, then entry 8.
       const D4 sum = (((e[0] + e[2]) + (e[4] + e[6])) + ((e[1] + e[3]) + (e[5] + e[7]))) + e[8];
       const D4 j2 = 0.5 * sum;
       const D4 sigma_eq = lanes::sqrt(3.0 * j2);
@@ -72,6 +67,11 @@ ExactSum radial_return_lanes(Particles<Dim>& p, std::size_t begin, std::size_t e
 
 }  // namespace
 
+// J2 return map after the stress update (method.md section 1): the strength model is chosen
+// once per body. The map accumulates the equivalent plastic strain, its rate (for
+// heating.cpp and the output) and the plastic work V sigma_y dep of the step, which it
+// returns: summed exactly over all ranks' particles (exact_sum.hpp), so every rank returns
+// the same bits.
 template <int Dim>
 double return_map(Particles<Dim>& p, const std::vector<Material>& materials, double dt,
                   PlasticFields plastic, const std::vector<double>* temperature) {
