@@ -91,6 +91,7 @@ void every_particle_bound_to_the_bit() {
     for (int d = 0; d < Dim; ++d) p.v[i][d] = 200.0 * (u(rng) - 0.5);
     mass_scale[i] = 1.0 + 99.0 * u(rng);
   }
+  const std::vector<double> unscaled(p.size(), 1.0);
   const std::size_t split = p.size() / 3;
   Material soft = test::steel();
   soft.shear_modulus = 0.3 * G;
@@ -126,6 +127,10 @@ void every_particle_bound_to_the_bit() {
             << "particle " << k << " by its speed, " << isa_name(isa) << ", " << threads << " threads";
         EXPECT_EQ(stable_time_step(p, materials, cfl, nullptr, &mass_scale), cfl * least_bound(no_penalty))
             << "particle " << k << " without contact, " << isa_name(isa) << ", " << threads << " threads";
+        // Without mass scaling the pass skips the division by 1: the same bits as a scale of 1.
+        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, nullptr),
+                  stable_time_step(p, materials, cfl, &contact, &unscaled))
+            << "particle " << k << " without mass scaling, " << isa_name(isa) << ", " << threads << " threads";
         p.v[k] = v;
         p.m[k] = 1e-8 * m;
         ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
