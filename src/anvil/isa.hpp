@@ -114,4 +114,19 @@ void for_each_thread(int threads, bool parallel, const F& f) {
   isa_detail::team_generic(threads, parallel, f);
 }
 
+// Runs f(first, n, thread) for the blocks [first, first + n) of four particles (fewer only
+// for a thread's last) that cover [begin, end), each thread of a team (from
+// omp_get_max_threads(), one unless `parallel`) taking one contiguous share in order, the
+// same share on every call: for the per-particle passes that take four particles at a time
+// in lanes (lanes.hpp). Declare f's call operator ANVIL_INLINE.
+template <class F>
+void for_each_block_of_four(std::size_t begin, std::size_t end, bool parallel, const F& f) {
+  const std::size_t count = end - begin;
+  for_each_thread(omp_get_max_threads(), parallel, [&](int thread, int team) ANVIL_INLINE {
+    const auto t = static_cast<std::size_t>(thread), nt = static_cast<std::size_t>(team);
+    const std::size_t first = begin + count * t / nt, last = begin + count * (t + 1) / nt;
+    for (std::size_t i = first; i < last; i += 4) f(i, last - i < 4 ? last - i : 4, thread);
+  });
+}
+
 }  // namespace anvil

@@ -74,6 +74,15 @@ ANVIL_LANE Block block(const std::uint32_t* list, std::size_t remaining, std::ui
   return b;
 }
 
+// The particles first, ..., first + n - 1 (n of 1 to 4) as lanes, the last again past n: a
+// block of a per-particle pass, whose lanes past n are computed and not stored.
+ANVIL_LANE U4 particles_from(std::size_t first, std::size_t n) {
+  U4 i;
+  for (int l = 0; l < width; ++l)
+    i[l] = static_cast<std::uint32_t>(first + (static_cast<std::size_t>(l) < n ? static_cast<std::size_t>(l) : n - 1));
+  return i;
+}
+
 // a[0..4), the lanes from `remaining` on +0 (a per-pair array of a list, read at its end).
 ANVIL_LANE D4 load(const double* a, std::size_t remaining) {
   D4 r;

@@ -5,8 +5,6 @@
 #include "anvil/parallel/comm.hpp"
 #include "anvil/passes.hpp"
 
-#include <algorithm>
-#include <cstdint>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -26,38 +24,31 @@ ExactSum radial_return_lanes(Particles<Dim>& p, std::size_t begin, std::size_t e
   using namespace lanes;
   constexpr int components = Dim == 2 ? 4 : 6;
   std::vector<ExactSum> work(static_cast<std::size_t>(omp_get_max_threads()));
-  const std::size_t count = end - begin;
-  for_each_thread(omp_get_max_threads(), threaded(p.owned), [&](int thread, int team) ANVIL_INLINE {
-    const auto t = static_cast<std::size_t>(thread), nt = static_cast<std::size_t>(team);
-    const std::size_t first = begin + count * t / nt, last = begin + count * (t + 1) / nt;
-    for (std::size_t i = first; i < last; i += width) {
-      const std::size_t n = std::min<std::size_t>(width, last - i);
-      U4 lane;  // past the end, the last particle again (nothing is stored for it twice)
-      for (int l = 0; l < width; ++l) lane[l] = static_cast<std::uint32_t>(i + std::min<std::size_t>(l, n - 1));
-      const auto s = gather_rows<components>(p.S.data()->data(), lane, components);
-      // The squares in Eigen's column-major order: xx, yx, zx, xy, yy, zy, xz, yz, zz.
-      const D4 z = zero();
-      const D4 xx = s[0] * s[0], yy = s[1] * s[1];
-      const D4 xy = Dim == 2 ? s[2] * s[2] : s[3] * s[3];
-      const D4 zz = Dim == 2 ? s[3] * s[3] : s[2] * s[2];
-      const D4 yz = Dim == 2 ? z : s[4] * s[4], xz = Dim == 2 ? z : s[5] * s[5];
-      const D4 e[9] = {xx, xy, xz, xy, yy, yz, xz, yz, zz};
-      // Eigen's order for nine entries: the two-entry packets (0, 1), (2, 3), (4, 5) and
-      // (6, 7) added lane by lane as a tree, the two lanes added, then entry 8.
-      const D4 sum = (((e[0] + e[2]) + (e[4] + e[6])) + ((e[1] + e[3]) + (e[5] + e[7]))) + e[8];
-      const D4 j2 = 0.5 * sum;
-      const D4 sigma_eq = lanes::sqrt(3.0 * j2);
-      const M4 elastic = sigma_eq <= yield;  // a NaN yields, as in radial_return
-      const D4 factor = yield / sigma_eq;
-      const D4 dep = select(elastic, zero(), (sigma_eq - yield) / (3.0 * G));
-      for (std::size_t l = 0; l < n; ++l) {
-        const std::size_t k = i + l;
-        if (!elastic[l])
-          for (int c = 0; c < components; ++c) p.S[k][c] = s[static_cast<std::size_t>(c)][l] * factor[l];
-        plastic.strain[k] += dep[l];
-        plastic.strain_rate[k] = dt > 0.0 ? dep[l] / dt : 0.0;
-        if (dep[l] > 0.0) work[t].add(p.m[k] / p.rho[k] * yield * dep[l]);
-      }
+  for_each_block_of_four(begin, end, threaded(p.owned), [&](std::size_t i, std::size_t n, int thread) ANVIL_INLINE {
+    const U4 lane = particles_from(i, n);
+    const auto s = gather_rows<components>(p.S.data()->data(), lane, components);
+    // The squares in Eigen's column-major order: xx, yx, zx, xy, yy, zy, xz, yz, zz.
+    const D4 z = zero();
+    const D4 xx = s[0] * s[0], yy = s[1] * s[1];
+    const D4 xy = Dim == 2 ? s[2] * s[2] : s[3] * s[3];
+    const D4 zz = Dim == 2 ? s[3] * s[3] : s[2] * s[2];
+    const D4 yz = Dim == 2 ? z : s[4] * s[4], xz = Dim == 2 ? z : s[5] * s[5];
+    const D4 e[9] = {xx, xy, xz, xy, yy, yz, xz, yz, zz};
+    // Eigen's order for nine entries: the two-entry packets (0, 1), (2, 3), (4, 5) and
+    // (6, 7) added lane by lane as a tree, the two lanes added, then entry 8.
+    const D4 sum = (((e[0] + e[2]) + (e[4] + e[6])) + ((e[1] + e[3]) + (e[5] + e[7]))) + e[8];
+    const D4 j2 = 0.5 * sum;
+    const D4 sigma_eq = lanes::sqrt(3.0 * j2);
+    const M4 elastic = sigma_eq <= yield;  // a NaN yields, as in radial_return
+    const D4 factor = yield / sigma_eq;
+    const D4 dep = select(elastic, zero(), (sigma_eq - yield) / (3.0 * G));
+    for (std::size_t l = 0; l < n; ++l) {
+      const std::size_t k = i + l;
+      if (!elastic[l])
+        for (int c = 0; c < components; ++c) p.S[k][c] = s[static_cast<std::size_t>(c)][l] * factor[l];
+      plastic.strain[k] += dep[l];
+      plastic.strain_rate[k] = dt > 0.0 ? dep[l] / dt : 0.0;
+      if (dep[l] > 0.0) work[static_cast<std::size_t>(thread)].add(p.m[k] / p.rho[k] * yield * dep[l]);
     }
   });
   ExactSum total;

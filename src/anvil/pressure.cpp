@@ -3,8 +3,6 @@
 #include "anvil/materials/equation_of_state.hpp"
 #include "anvil/passes.hpp"
 
-#include <algorithm>
-#include <cstdint>
 #include <type_traits>
 #include <variant>
 
@@ -20,8 +18,7 @@ template <int Dim>
 ANVIL_LANE void mie_gruneisen_of_four(Particles<Dim>& p, const MieGruneisenEos& eos, double rho0,
                                       std::size_t first, std::size_t n) {
   using namespace lanes;
-  U4 lane;  // past the end, the last particle again (nothing is stored for it twice)
-  for (int l = 0; l < width; ++l) lane[l] = static_cast<std::uint32_t>(first + std::min<std::size_t>(l, n - 1));
+  const U4 lane = particles_from(first, n);
   const D4 rho = gather(p.rho.data(), lane), e = gather(p.e.data(), lane);
   const D4 mu = rho / rho0 - 1.0;
   const double k = rho0 * eos.c0 * eos.c0;
@@ -51,13 +48,10 @@ void update_pressure(Particles<Dim>& p, const std::vector<Material>& materials) 
     std::visit(
         [&](const auto& eos) {
           if constexpr (std::is_same_v<std::decay_t<decltype(eos)>, MieGruneisenEos>) {
-            const std::size_t count = body.end - body.begin;
-            for_each_thread(omp_get_max_threads(), threaded(p.owned), [&](int thread, int team) ANVIL_INLINE {
-              const auto t = static_cast<std::size_t>(thread), nt = static_cast<std::size_t>(team);
-              const std::size_t first = body.begin + count * t / nt, last = body.begin + count * (t + 1) / nt;
-              for (std::size_t i = first; i < last; i += lanes::width)
-                mie_gruneisen_of_four(p, eos, mat.density, i, std::min<std::size_t>(lanes::width, last - i));
-            });
+            for_each_block_of_four(body.begin, body.end, threaded(p.owned),
+                                   [&](std::size_t first, std::size_t n, int) ANVIL_INLINE {
+                                     mie_gruneisen_of_four(p, eos, mat.density, first, n);
+                                   });
           } else {
 #pragma omp parallel for schedule(static) if (threaded(p.owned))
             for (std::size_t i = body.begin; i < body.end; ++i) {

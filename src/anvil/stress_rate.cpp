@@ -3,9 +3,7 @@
 #include "anvil/materials/strength.hpp"
 #include "anvil/passes.hpp"
 
-#include <algorithm>
 #include <array>
-#include <cstdint>
 
 namespace anvil {
 
@@ -22,8 +20,7 @@ template <int Dim>
 ANVIL_LANE void rates_of_four(Particles<Dim>& p, std::size_t first, std::size_t n, double G) {
   using namespace lanes;
   constexpr int components = Dim == 2 ? 4 : 6;
-  U4 lane;  // past the end, the last particle again (its rate is not stored twice)
-  for (int l = 0; l < width; ++l) lane[l] = static_cast<std::uint32_t>(first + std::min<std::size_t>(l, n - 1));
+  const U4 lane = particles_from(first, n);
   const auto s = gather_rows<components>(p.S.data()->data(), lane, components);
   const auto Lc = gather_rows<Dim * Dim>(p.L.data()->data(), lane, Dim * Dim);  // column-major
   // S and L as 3x3 matrices (stress_matrix, embed): lanes of zeros where a 2-D state has none.
@@ -67,13 +64,8 @@ template <int Dim>
 void stress_rate(Particles<Dim>& p, const std::vector<Material>& materials) {
   for (const auto& body : p.bodies) {
     const double G = materials[static_cast<std::size_t>(body.material)].shear_modulus;
-    const std::size_t count = body.end - body.begin;
-    for_each_thread(omp_get_max_threads(), threaded(p.owned), [&](int thread, int team) ANVIL_INLINE {
-      const auto t = static_cast<std::size_t>(thread), nt = static_cast<std::size_t>(team);
-      const std::size_t first = body.begin + count * t / nt, last = body.begin + count * (t + 1) / nt;
-      for (std::size_t i = first; i < last; i += lanes::width)
-        rates_of_four(p, i, std::min<std::size_t>(lanes::width, last - i), G);
-    });
+    for_each_block_of_four(body.begin, body.end, threaded(p.owned),
+                           [&](std::size_t first, std::size_t n, int) ANVIL_INLINE { rates_of_four(p, first, n, G); });
   }
 }
 

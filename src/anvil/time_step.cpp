@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace anvil {
@@ -78,21 +77,13 @@ double stable_time_step(const Particles<Dim>& p, const std::vector<Material>& ma
   for (const auto& body : p.bodies) {
     const Material& mat = materials[static_cast<std::size_t>(body.material)];
     const Bounds bounds{mat.shear_modulus, youngs_modulus(mat), contact, mass_scale};
-    const std::size_t n = body.end - body.begin;
-    for_each_thread(omp_get_max_threads(), threaded(p.owned), [&](int thread, int team) ANVIL_INLINE {
-      using namespace lanes;
-      const auto t = static_cast<std::size_t>(thread);
-      const std::size_t first = body.begin + n * t / static_cast<std::size_t>(team);
-      const std::size_t last = body.begin + n * (t + 1) / static_cast<std::size_t>(team);
-      D4 low = splat(none);
-      for (std::size_t i = first; i < last; i += width) {
-        U4 lane;  // past the end, the last particle again: the minimum is the same
-        for (int l = 0; l < width; ++l) lane[l] = static_cast<std::uint32_t>(std::min(i + l, last - 1));
-        const D4 bound = particle_bounds(p, lane, bounds);
-        low = select(bound < low, bound, low);
-      }
-      for (int l = 0; l < width; ++l) least[t] = std::min(least[t], low[l]);
-    });
+    for_each_block_of_four(body.begin, body.end, threaded(p.owned),
+                           [&](std::size_t first, std::size_t n, int thread) ANVIL_INLINE {
+                             // The lanes past n repeat the last particle: the minimum is the same.
+                             const lanes::D4 bound = particle_bounds(p, lanes::particles_from(first, n), bounds);
+                             double& low = least[static_cast<std::size_t>(thread)];
+                             for (int l = 0; l < lanes::width; ++l) low = bound[l] < low ? bound[l] : low;
+                           });
   }
   for (const double d : least) dt = std::min(dt, d);
   return cfl * dt;

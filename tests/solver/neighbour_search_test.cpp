@@ -85,18 +85,32 @@ void compare_with_brute_force(std::size_t n, unsigned seed, double skin) {
 // neighbours in the same order with W and dW/dr/r of the same bits as the stored list's, for
 // both kernels, one h for all and h varying from particle to particle, after the particles
 // have moved within the skin (with coincident particles and a far outlier, as above).
+// 3000 particles in [-1, 1]^Dim with h = 0.1, or (varying) h in [0.05, 0.15] for all but
+// every `shared`-th particle, which keeps 0.1.
+template <int Dim>
+struct Cloud {
+  std::vector<typename NeighbourList<Dim>::Vec> x;
+  std::vector<double> h;
+};
+template <int Dim>
+Cloud<Dim> random_cloud(std::mt19937& rng, bool varying_h, std::size_t shared = 0) {
+  const std::size_t n = 3000;
+  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.15);
+  Cloud<Dim> c{std::vector<typename NeighbourList<Dim>::Vec>(n), std::vector<double>(n, 0.1)};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) c.x[i][d] = pos(rng);
+    if (varying_h && (shared == 0 || i % shared != 0)) c.h[i] = hs(rng);
+  }
+  return c;
+}
+
 template <int Dim>
 void evaluated_pairs_are_the_stored(unsigned seed, bool uniform_h, KernelType kernel) {
   using Vec = typename NeighbourList<Dim>::Vec;
-  const std::size_t n = 3000;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.15), unit(-0.01, 0.01);
-  std::vector<Vec> x(n);
-  std::vector<double> h(n, 0.1);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < Dim; ++d) x[i][d] = pos(rng);
-    if (!uniform_h) h[i] = hs(rng);
-  }
+  auto [x, h] = random_cloud<Dim>(rng, !uniform_h);
+  const std::size_t n = x.size();
+  std::uniform_real_distribution<double> unit(-0.01, 0.01);
   x[0] = Vec::Constant(50.0);
   x[1] = x[2];
   NeighbourList<Dim> stored, evaluated;
@@ -148,15 +162,10 @@ TEST(NeighbourSearch, EvaluatedPairsAreTheStored3D) {
 template <int Dim, class Kernel>
 void each_pair_evaluated_as_alone(unsigned seed, bool uniform_h, KernelType kernel) {
   using Vec = typename NeighbourList<Dim>::Vec;
-  const std::size_t n = 3000;
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> pos(-1.0, 1.0), hs(0.05, 0.15), unit(-0.01, 0.01);
-  std::vector<Vec> x(n);
-  std::vector<double> h(n, 0.1);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < Dim; ++d) x[i][d] = pos(rng);
-    if (!uniform_h) h[i] = i % 3 == 0 ? 0.1 : hs(rng);  // some pairs share h, some do not
-  }
+  auto [x, h] = random_cloud<Dim>(rng, !uniform_h, 3);  // some pairs share h, some do not
+  const std::size_t n = x.size();
+  std::uniform_real_distribution<double> unit(-0.01, 0.01);
   x[1] = x[2];  // coincident: no gradient
   const Isa before = active_isa();
   int compared = 0;

@@ -12,7 +12,6 @@
 #include "support.hpp"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <cstring>
 #include <random>
@@ -25,11 +24,8 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 template <int Dim>
 void return_map_equals_the_models_to_the_bit() {
-  const double dx = 1e-3, dt = 3e-8;
-  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
-  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), 7850.0);
-  ASSERT_GT(p.size(), 4096u);
-  ASSERT_NE(p.size() % 4, 0u);
+  const double dt = 3e-8;
+  auto p = test::lanes_lattice<Dim>(7850.0);
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> stress(-250e6, 250e6), u(0.0, 1.0);
   std::vector<double> strain(p.size()), rate(p.size());
@@ -66,34 +62,23 @@ void return_map_equals_the_models_to_the_bit() {
   EXPECT_GT(yielding, static_cast<int>(p.size()) / 4);
   EXPECT_LT(yielding, static_cast<int>(p.size()) * 3 / 4);
 
-  const Isa isa_before = active_isa();
-  const int threads_before = omp_get_max_threads();
-  int runs = 0;
-  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
-    if (!cpu_supports(isa)) continue;
-    use_isa(isa);
-    for (const int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      p.S = trial;
-      std::vector<double> e = strain, r = rate;
-      const double w = return_map(p, materials, dt, PlasticFields{e, r}, nullptr);
-      EXPECT_TRUE(same_bits(w, work.value())) << w << " against " << work.value();
-      int differing = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const bool same = std::memcmp(p.S[i].data(), S[i].data(), sizeof S[i]) == 0 &&
-                          same_bits(e[i], strain_after[i]) && same_bits(r[i], rate_after[i]);
-        if (!same && ++differing <= 3)
-          ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
-                        << " threads: S " << p.S[i].transpose() << " against " << S[i].transpose() << ", strain "
-                        << e[i] << " against " << strain_after[i] << ", rate " << r[i] << " against "
-                        << rate_after[i];
-      }
-      EXPECT_EQ(differing, 0);
-      ++runs;
+  const int runs = test::on_each_isa_and_thread_count([&](Isa isa, int threads) {
+    p.S = trial;
+    std::vector<double> e = strain, r = rate;
+    const double w = return_map(p, materials, dt, PlasticFields{e, r}, nullptr);
+    EXPECT_TRUE(same_bits(w, work.value())) << w << " against " << work.value();
+    int differing = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool same = std::memcmp(p.S[i].data(), S[i].data(), sizeof S[i]) == 0 &&
+                        same_bits(e[i], strain_after[i]) && same_bits(r[i], rate_after[i]);
+      if (!same && ++differing <= 3)
+        ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
+                      << " threads: S " << p.S[i].transpose() << " against " << S[i].transpose() << ", strain "
+                      << e[i] << " against " << strain_after[i] << ", rate " << r[i] << " against "
+                      << rate_after[i];
     }
-  }
-  use_isa(isa_before);
-  omp_set_num_threads(threads_before);
+    EXPECT_EQ(differing, 0);
+  });
   EXPECT_GE(runs, 2);
 }
 

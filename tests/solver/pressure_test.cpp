@@ -12,7 +12,6 @@
 #include "support.hpp"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -140,10 +139,7 @@ TEST(Pressure, MieGruneisenAtTheReferenceDensity) {
 // (threaded, the last block short) in two bodies of different metals.
 template <int Dim>
 void mie_gruneisen_pass_equals_the_functions_to_the_bit() {
-  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
-  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), 7850.0);
-  ASSERT_GT(p.size(), 4096u);
-  ASSERT_NE(p.size() % 4, 0u);
+  auto p = test::lanes_lattice<Dim>(7850.0);
   const std::size_t split = p.size() / 3;
   const std::vector<Material> metals = {test::steel(), test::copper()};
   p.bodies = {{0, split, 0}, {split, p.size(), 1}};
@@ -155,33 +151,22 @@ void mie_gruneisen_pass_equals_the_functions_to_the_bit() {
   }
   p.rho[7] = metals[0].density;  // exactly the reference density
   const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
-  const Isa isa_before = active_isa();
-  const int threads_before = omp_get_max_threads();
-  int runs = 0;
-  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
-    if (!cpu_supports(isa)) continue;
-    use_isa(isa);
-    for (const int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      p.p.assign(p.size(), -1.0);
-      p.c.assign(p.size(), -1.0);
-      update_pressure(p, metals);
-      int differing = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const Material& mat = metals[i < split ? 0 : 1];
-        const auto& eos = std::get<MieGruneisenEos>(mat.eos);
-        const double pi = pressure(eos, mat.density, p.rho[i], p.e[i]);
-        const double ci = sound_speed(eos, mat.density, p.rho[i], p.e[i]);
-        if ((!same(p.p[i], pi) || !same(p.c[i], ci)) && ++differing <= 3)
-          ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
-                        << " threads: p " << p.p[i] << " against " << pi << ", c " << p.c[i] << " against " << ci;
-      }
-      EXPECT_EQ(differing, 0);
-      ++runs;
+  const int runs = test::on_each_isa_and_thread_count([&](Isa isa, int threads) {
+    p.p.assign(p.size(), -1.0);
+    p.c.assign(p.size(), -1.0);
+    update_pressure(p, metals);
+    int differing = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Material& mat = metals[i < split ? 0 : 1];
+      const auto& eos = std::get<MieGruneisenEos>(mat.eos);
+      const double pi = pressure(eos, mat.density, p.rho[i], p.e[i]);
+      const double ci = sound_speed(eos, mat.density, p.rho[i], p.e[i]);
+      if ((!same(p.p[i], pi) || !same(p.c[i], ci)) && ++differing <= 3)
+        ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
+                      << " threads: p " << p.p[i] << " against " << pi << ", c " << p.c[i] << " against " << ci;
     }
-  }
-  use_isa(isa_before);
-  omp_set_num_threads(threads_before);
+    EXPECT_EQ(differing, 0);
+  });
   EXPECT_GE(runs, 2);
 }
 

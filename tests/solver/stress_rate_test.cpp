@@ -10,7 +10,6 @@
 #include "support.hpp"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <cstring>
 #include <random>
@@ -21,11 +20,7 @@ namespace {
 
 template <int Dim>
 void rates_equal_jaumann_rate_to_the_bit() {
-  const double dx = 1e-3;
-  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
-  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), 7850.0);
-  ASSERT_GT(p.size(), 4096u);
-  ASSERT_NE(p.size() % 4, 0u);
+  auto p = test::lanes_lattice<Dim>(7850.0);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> stress(-1e9, 1e9), rate(-1e5, 1e5);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -44,27 +39,16 @@ void rates_equal_jaumann_rate_to_the_bit() {
   for (std::size_t i = 0; i < p.size(); ++i)
     expected[i] = stress_components<Dim>(jaumann_rate(stress_matrix<Dim>(p.S[i]), p.strain_rate(i), p.spin(i),
                                                       materials[i < split ? 0 : 1].shear_modulus));
-  const Isa isa_before = active_isa();
-  const int threads_before = omp_get_max_threads();
-  int runs = 0;
-  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
-    if (!cpu_supports(isa)) continue;
-    use_isa(isa);
-    for (const int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      for (auto& d : p.dS) d.setConstant(-7.0);
-      stress_rate(p, materials);
-      int differing = 0;
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (std::memcmp(p.dS[i].data(), expected[i].data(), sizeof expected[i]) != 0 && ++differing <= 3)
-          ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
-                        << " threads: " << p.dS[i].transpose() << " against " << expected[i].transpose();
-      EXPECT_EQ(differing, 0);
-      ++runs;
-    }
-  }
-  use_isa(isa_before);
-  omp_set_num_threads(threads_before);
+  const int runs = test::on_each_isa_and_thread_count([&](Isa isa, int threads) {
+    for (auto& d : p.dS) d.setConstant(-7.0);
+    stress_rate(p, materials);
+    int differing = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::memcmp(p.dS[i].data(), expected[i].data(), sizeof expected[i]) != 0 && ++differing <= 3)
+        ADD_FAILURE() << "particle " << i << " (lane " << i % 4 << "), " << isa_name(isa) << ", " << threads
+                      << " threads: " << p.dS[i].transpose() << " against " << expected[i].transpose();
+    EXPECT_EQ(differing, 0);
+  });
   EXPECT_GE(runs, 2);
 }
 

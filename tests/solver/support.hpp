@@ -3,9 +3,12 @@
 // other materials, and Particles<Dim> filled directly for the unit tests of single passes.
 
 #include "anvil/config.hpp"
+#include "anvil/isa.hpp"
 #include "anvil/neighbour_search.hpp"
 #include "anvil/particles.hpp"
 #include "anvil/passes.hpp"
+
+#include <omp.h>
 
 #include <cmath>
 #include <limits>
@@ -182,6 +185,38 @@ ContactFields<Dim> contact_fields(Particles<Dim>& p, const PenaltyContact& param
   if (params.allow_initial_penetration) f.allowance = &contact_allowance(p);
   if (params.friction) f.friction_traction = &friction_traction(p);
   return f;
+}
+
+// ---- Passes that take four particles at a time in lanes ----
+// A lattice of one body at rest, spacing 1 mm, density rho0, of more particles than a pass
+// needs to fork threads (threaded(), particles.hpp) and not a multiple of four, so that a
+// thread's last block is short: 65 x 65 in 2-D, 17^3 in 3-D.
+template <int Dim>
+Particles<Dim> lanes_lattice(double rho0) {
+  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
+  return particles_from<Dim>(box_body(Dim, Vec3::Zero(), hi, 1e-3), rho0);
+}
+
+// Runs f(isa, threads) on every instruction set this CPU supports (the baseline first) and
+// on 1 and 2 threads, and restores the instruction set and thread count; returns how many
+// runs it made.
+template <class F>
+int on_each_isa_and_thread_count(F&& f) {
+  const Isa isa_before = active_isa();
+  const int threads_before = omp_get_max_threads();
+  int runs = 0;
+  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
+    if (!cpu_supports(isa)) continue;
+    use_isa(isa);
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      f(isa, threads);
+      ++runs;
+    }
+  }
+  use_isa(isa_before);
+  omp_set_num_threads(threads_before);
+  return runs;
 }
 
 }  // namespace anvil::test

@@ -9,7 +9,6 @@
 #include "support.hpp"
 
 #include <gtest/gtest.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -77,10 +76,7 @@ double one_particle_bound(const Particles<Dim>& p, std::size_t i, const Material
 // without.
 template <int Dim>
 void every_particle_bound_to_the_bit() {
-  const Vec3 hi = Dim == 2 ? Vec3(65e-3, 65e-3, 0) : Vec3(17e-3, 17e-3, 17e-3);
-  auto p = test::particles_from<Dim>(test::box_body(Dim, Vec3::Zero(), hi, dx), rho0);
-  ASSERT_GT(p.size(), 4096u);
-  ASSERT_NE(p.size() % 4, 0u);
+  auto p = test::lanes_lattice<Dim>(rho0);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> mass_scale(p.size());
@@ -110,40 +106,32 @@ void every_particle_bound_to_the_bit() {
     return least;
   };
 
-  const Isa isa_before = active_isa();
-  const int threads_before = omp_get_max_threads();
   int checked = 0;
-  for (const Isa isa : {Isa::generic, Isa::avx2, Isa::avx512}) {
-    if (!cpu_supports(isa)) continue;
-    use_isa(isa);
-    for (const int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      for (std::size_t k = 0; k < p.size(); k += k + 8 < p.size() ? 61 : 1) {
-        const auto v = p.v[k];
-        const double m = p.m[k];
-        p.v[k] = Particles<Dim>::Vec::Constant(1e6);
-        ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
-        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
-            << "particle " << k << " by its speed, " << isa_name(isa) << ", " << threads << " threads";
-        EXPECT_EQ(stable_time_step(p, materials, cfl, nullptr, &mass_scale), cfl * least_bound(no_penalty))
-            << "particle " << k << " without contact, " << isa_name(isa) << ", " << threads << " threads";
-        // Without mass scaling the pass skips the division by 1: the same bits as a scale of 1.
-        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, nullptr),
-                  stable_time_step(p, materials, cfl, &contact, &unscaled))
-            << "particle " << k << " without mass scaling, " << isa_name(isa) << ", " << threads << " threads";
-        p.v[k] = v;
-        p.m[k] = 1e-8 * m;
-        ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
-        EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
-            << "particle " << k << " by its penalty, " << isa_name(isa) << ", " << threads << " threads";
-        p.m[k] = m;
-        ++checked;
-      }
+  const int runs = test::on_each_isa_and_thread_count([&](Isa isa, int threads) {
+    for (std::size_t k = 0; k < p.size(); k += k + 8 < p.size() ? 61 : 1) {
+      const auto v = p.v[k];
+      const double m = p.m[k];
+      p.v[k] = Particles<Dim>::Vec::Constant(1e6);
+      ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
+      EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
+          << "particle " << k << " by its speed, " << isa_name(isa) << ", " << threads << " threads";
+      EXPECT_EQ(stable_time_step(p, materials, cfl, nullptr, &mass_scale), cfl * least_bound(no_penalty))
+          << "particle " << k << " without contact, " << isa_name(isa) << ", " << threads << " threads";
+      // Without mass scaling the pass skips the division by 1: the same bits as a scale of 1.
+      EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, nullptr),
+                stable_time_step(p, materials, cfl, &contact, &unscaled))
+          << "particle " << k << " without mass scaling, " << isa_name(isa) << ", " << threads << " threads";
+      p.v[k] = v;
+      p.m[k] = 1e-8 * m;
+      ASSERT_EQ(least_bound(contact), one_particle_bound(p, k, material(k), contact, mass_scale));
+      EXPECT_EQ(stable_time_step(p, materials, cfl, &contact, &mass_scale), cfl * least_bound(contact))
+          << "particle " << k << " by its penalty, " << isa_name(isa) << ", " << threads << " threads";
+      p.m[k] = m;
+      ++checked;
     }
-  }
-  use_isa(isa_before);
-  omp_set_num_threads(threads_before);
-  EXPECT_GE(checked, 2 * 70);
+  });
+  EXPECT_GE(runs, 2);
+  EXPECT_GE(checked, runs * 70);
 }
 
 TEST(TimeStep, EveryParticlesBoundToTheBitIn2D) { every_particle_bound_to_the_bit<2>(); }
