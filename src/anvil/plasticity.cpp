@@ -23,7 +23,10 @@ ExactSum radial_return_lanes(Particles<Dim>& p, std::size_t begin, std::size_t e
                              double dt, PlasticFields plastic) {
   using namespace lanes;
   constexpr int components = Dim == 2 ? 4 : 6;
-  std::vector<ExactSum> work(static_cast<std::size_t>(omp_get_max_threads()));
+  struct alignas(64) Work {  // each thread's sum on cache lines of its own
+    ExactSum sum;
+  };
+  std::vector<Work> work(static_cast<std::size_t>(omp_get_max_threads()));
   for_each_block_of_four(begin, end, threaded(p.owned), [&](std::size_t i, std::size_t n, int thread) ANVIL_INLINE {
     const U4 lane = particles_from(i, n);
     const auto s = gather_rows<components>(p.S.data()->data(), lane, components);
@@ -48,11 +51,11 @@ ExactSum radial_return_lanes(Particles<Dim>& p, std::size_t begin, std::size_t e
         for (int c = 0; c < components; ++c) p.S[k][c] = s[static_cast<std::size_t>(c)][l] * factor[l];
       plastic.strain[k] += dep[l];
       plastic.strain_rate[k] = dt > 0.0 ? dep[l] / dt : 0.0;
-      if (dep[l] > 0.0) work[static_cast<std::size_t>(thread)].add(p.m[k] / p.rho[k] * yield * dep[l]);
+      if (dep[l] > 0.0) work[static_cast<std::size_t>(thread)].sum.add(p.m[k] / p.rho[k] * yield * dep[l]);
     }
   });
   ExactSum total;
-  for (const auto& w : work) total += w;
+  for (const auto& w : work) total += w.sum;
   return total;
 }
 

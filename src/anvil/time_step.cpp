@@ -31,6 +31,11 @@ PenaltyOscillator penalty_oscillator(const Particles<Dim>& p, std::size_t i, dou
 // alone (the oracle of time_step_test.cpp), and their minimum is exact in any order.
 namespace {
 
+// A thread's least bound, on a cache line of its own.
+struct alignas(64) Least {
+  double value = std::numeric_limits<double>::infinity();
+};
+
 struct Bounds {
   double G, E;
   const PenaltyContact* contact;
@@ -71,9 +76,7 @@ ANVIL_LANE lanes::D4 particle_bounds(const Particles<Dim>& p, lanes::U4 i, const
 template <int Dim>
 double stable_time_step(const Particles<Dim>& p, const std::vector<Material>& materials,
                         double cfl, const PenaltyContact* contact, const std::vector<double>* mass_scale) {
-  constexpr double none = std::numeric_limits<double>::infinity();
-  double dt = none;
-  std::vector<double> least(static_cast<std::size_t>(omp_get_max_threads()), none);
+  std::vector<Least> least(static_cast<std::size_t>(omp_get_max_threads()));
   for (const auto& body : p.bodies) {
     const Material& mat = materials[static_cast<std::size_t>(body.material)];
     const Bounds bounds{mat.shear_modulus, youngs_modulus(mat), contact, mass_scale};
@@ -81,11 +84,12 @@ double stable_time_step(const Particles<Dim>& p, const std::vector<Material>& ma
                            [&](std::size_t first, std::size_t n, int thread) ANVIL_INLINE {
                              // The lanes past n repeat the last particle: the minimum is the same.
                              const lanes::D4 bound = particle_bounds(p, lanes::particles_from(first, n), bounds);
-                             double& low = least[static_cast<std::size_t>(thread)];
+                             double& low = least[static_cast<std::size_t>(thread)].value;
                              for (int l = 0; l < lanes::width; ++l) low = bound[l] < low ? bound[l] : low;
                            });
   }
-  for (const double d : least) dt = std::min(dt, d);
+  double dt = std::numeric_limits<double>::infinity();
+  for (const Least& l : least) dt = std::min(dt, l.value);
   return cfl * dt;
 }
 
