@@ -37,6 +37,7 @@ ANVIL_LANE void rates_of_four(Particles<Dim>& p, std::size_t first, std::size_t 
       eps[a][b] = 0.5 * (L[a][b] + L[b][a]);
       spin[a][b] = 0.5 * (L[a][b] - L[b][a]);
     }
+  // The trace as Eigen sums three entries: the first, plus the sum of the other two.
   const D4 third = (eps[0][0] + (eps[1][1] + eps[2][2])) / 3.0;
   const double two_G = 2.0 * G;
   // One entry of the rate: 2G dev(epsdot) + (S Omega^T) + (Omega S), each product's terms
