@@ -23,8 +23,13 @@ Vec3 SceneContext::nonzero(MapReader& r, const std::string& key, int size) const
 }
 
 std::filesystem::path SceneContext::existing_file(MapReader& r, const std::string& key, std::string_view what) const {
+  const std::size_t errors_before = diag.count();
   const std::string name = r.string(key);
-  if (name.empty()) return {};
+  if (name.empty()) {  // not already reported as missing or not text: given as ""
+    if (diag.count() == errors_before)
+      diag.error(r.mark(), r.path() + "." + key, fmt::format("is empty: give {}", what));
+    return {};
+  }
   const std::filesystem::path path = file.parent_path() / name;
   if (!std::filesystem::is_regular_file(path))
     diag.error(r.mark(), r.path() + "." + key,
