@@ -117,7 +117,10 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> cf,
 #pragma omp parallel reduction(max : max_pen) reduction(exact : friction_power) reduction(+ : queries) if (threaded(p.owned))
   {
     std::vector<ExactSum> mine(6 * nt);
-#pragma omp for schedule(dynamic, 64)
+    // Guided: the particles near a target cost a query each, the others a skip, so the work
+    // is uneven, and a fixed chunk of 64 made the threads contend for the next chunk (the
+    // pass took 2 % of a 2-D step at 1e5 on two threads against 1 % so: docs/performance.md).
+#pragma omp for schedule(guided, 64)
     for (std::size_t i = 0; i < p.owned; ++i) {
       cf.force[i].setZero();
       cf.penetration[i] = 0.0;
