@@ -117,9 +117,10 @@ ContactOutcome penalty_contact(Particles<Dim>& p, ContactFields<Dim> cf,
 #pragma omp parallel reduction(max : max_pen) reduction(exact : friction_power) reduction(+ : queries) if (threaded(p.owned))
   {
     std::vector<ExactSum> mine(6 * nt);
-    // Guided: the particles near a target cost a query each, the others a skip, so the work
-    // is uneven, and a fixed chunk of 64 made the threads contend for the next chunk (the
-    // pass took 2 % of a 2-D step at 1e5 on two threads against 1 % so: docs/performance.md).
+    // The particles near a target cost a query each, the others a skip: the work is uneven.
+    // Guided chunks, large first and down to 64 at the end, balance it without the threads
+    // contending for many small ones (fixed chunks of 64 doubled the pass's share of a 2-D
+    // step at 1e5 on two threads: docs/performance.md).
 #pragma omp for schedule(guided, 64)
     for (std::size_t i = 0; i < p.owned; ++i) {
       cf.force[i].setZero();

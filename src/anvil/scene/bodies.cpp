@@ -79,7 +79,9 @@ BodySpec parse_body(const SceneContext& c, const std::string& name, MapReader& b
     body.material = static_cast<int>(it - materials.begin());
   } else if (c.diag.count() == errors_before) {  // not already reported as missing or not text
     std::string message;
-    if (material.empty())
+    if (material.empty() && materials.empty())
+      message = "is empty: name a material of the scene's materials section";
+    else if (material.empty())
       message = fmt::format("is empty: name one of the scene's materials ({})", fmt::join(materials, ", "));
     else
       message = fmt::format("no material named '{}'", material);
