@@ -11,6 +11,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <system_error>
 
 namespace anvil::scene::detail {
 
@@ -31,10 +32,13 @@ std::filesystem::path SceneContext::existing_file(MapReader& r, const std::strin
     return {};
   }
   const std::filesystem::path path = file.parent_path() / name;
-  if (!std::filesystem::is_regular_file(path))
+  // A path the system refuses (a name longer than it allows, a folder it may not enter) is
+  // reported with the system's reason, a missing file without one.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
     diag.error(r.mark(), r.path() + "." + key,
-               fmt::format("no file '{}' (give {}; paths are relative to the scene file's folder)",
-                           path.string(), what));
+               fmt::format("no file '{}'{} (give {}; paths are relative to the scene file's folder)",
+                           path.string(), ec && ec != std::errc::no_such_file_or_directory ? ": " + ec.message() : std::string(), what));
   return path;
 }
 
