@@ -35,10 +35,12 @@ std::filesystem::path SceneContext::existing_file(MapReader& r, const std::strin
   // A path the system refuses (a name longer than it allows, a folder it may not enter) is
   // reported with the system's reason, a missing file without one.
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    const bool refused = ec && ec != std::errc::no_such_file_or_directory;
     diag.error(r.mark(), r.path() + "." + key,
                fmt::format("no file '{}'{} (give {}; paths are relative to the scene file's folder)",
-                           path.string(), ec && ec != std::errc::no_such_file_or_directory ? ": " + ec.message() : std::string(), what));
+                           path.string(), refused ? ": " + ec.message() : std::string(), what));
+  }
   return path;
 }
 
