@@ -72,21 +72,15 @@ BodySpec parse_body(const SceneContext& c, const std::string& name, MapReader& b
   BodySpec body;
   body.name = name;
   body.mark = b.mark();
-  const std::size_t errors_before = c.diag.count();
-  const std::string material = b.string("material");
+  const std::string material = b.text(
+      "material", materials.empty() ? std::string("the name of a material of the scene's materials section")
+                                    : fmt::format("one of the scene's materials ({})", fmt::join(materials, ", ")));
   const auto it = std::find(materials.begin(), materials.end(), material);
   if (it != materials.end()) {
     body.material = static_cast<int>(it - materials.begin());
-  } else if (c.diag.count() == errors_before) {  // not already reported as missing or not text
-    std::string message;
-    if (material.empty() && materials.empty())
-      message = "is empty: name a material of the scene's materials section";
-    else if (material.empty())
-      message = fmt::format("is empty: name one of the scene's materials ({})", fmt::join(materials, ", "));
-    else
-      message = fmt::format("no material named '{}'", material);
-    if (auto guess = did_you_mean(material, materials); guess && !material.empty())
-      message += fmt::format(" (did you mean '{}'?)", *guess);
+  } else if (!material.empty()) {  // "" is reported by text()
+    std::string message = fmt::format("no material named '{}'", material);
+    if (auto guess = did_you_mean(material, materials)) message += fmt::format(" (did you mean '{}'?)", *guess);
     c.diag.error(b.mark(), b.path() + ".material", message);
   }
   body.spacing = b.number("spacing", Range::positive(), "scene length units") * c.length;

@@ -24,13 +24,8 @@ Vec3 SceneContext::nonzero(MapReader& r, const std::string& key, int size) const
 }
 
 std::filesystem::path SceneContext::existing_file(MapReader& r, const std::string& key, std::string_view what) const {
-  const std::size_t errors_before = diag.count();
-  const std::string name = r.string(key);
-  if (name.empty()) {  // not already reported as missing or not text: given as ""
-    if (diag.count() == errors_before)
-      diag.error(r.mark(), r.path() + "." + key, fmt::format("is empty: give {}", what));
-    return {};
-  }
+  const std::string name = r.text(key, what);
+  if (name.empty()) return {};  // reported by text()
   const std::filesystem::path path = file.parent_path() / name;
   // A path the system refuses (a name longer than it allows, a folder it may not enter) is
   // reported with the system's reason, a missing file without one.

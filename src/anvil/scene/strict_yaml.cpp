@@ -167,6 +167,19 @@ std::string MapReader::string(const std::string& key) {
   return v.Scalar();
 }
 
+std::string MapReader::text(const std::string& key, std::string_view what) {
+  if (!has(key)) {
+    value(key);
+    missing(key, what);
+    return {};
+  }
+  const std::size_t errors_before = diagnostics_.count();
+  std::string got = string(key);
+  if (got.empty() && diagnostics_.count() == errors_before)
+    diagnostics_.error(mark(), key_path(key), fmt::format("is empty: give {}", what));
+  return got;
+}
+
 std::string MapReader::string(const std::string& key, const std::string& fallback) {
   if (!has(key)) {
     value(key);

@@ -88,6 +88,9 @@ class MapReader {
   bool flag(const std::string& key, bool fallback);
   std::string string(const std::string& key);  // required
   std::string string(const std::string& key, const std::string& fallback);
+  // Required, non-empty text (a name, a file): `what` says what to give, in the message for
+  // a key that is missing, not text or empty; "" is returned with the error.
+  std::string text(const std::string& key, std::string_view what);
   // One of `choices`; required when fallback is empty.
   std::string choice(const std::string& key, const std::vector<std::string>& choices,
                      const std::string& fallback = {});
